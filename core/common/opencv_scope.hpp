@@ -10,23 +10,10 @@
 //   try { core::OpenCvScope cv_scope; orb->detect(img, kp); } catch (const cv::Exception& e) ...
 // It costs a thread-local increment and decrement.
 
+#include "core/common/thread_scope.hpp"
+
 namespace core {
 
-class OpenCvScope {
- public:
-  OpenCvScope() noexcept { ++depth(); }
-  ~OpenCvScope() { --depth(); }
-  OpenCvScope(const OpenCvScope&) = delete;
-  OpenCvScope& operator=(const OpenCvScope&) = delete;
-
-  // True while this thread is inside at least one OpenCvScope.
-  static bool active() noexcept { return depth() > 0; }
-
- private:
-  static int& depth() noexcept {
-    static thread_local int d = 0;
-    return d;
-  }
-};
+using OpenCvScope = ThreadScope<struct OpenCvTag>;
 
 }  // namespace core

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/common/opencv_scope.hpp"
 #include "core/common/strings.hpp"
 
 namespace core::matching {
@@ -125,7 +126,10 @@ Status<MatchError> FeatureDetector::detect_per_bucket(const cv::Mat& grey, const
         const cv::Rect tile =
             (bucket + cv::Point(-kTileMargin, -kTileMargin) + cv::Size(2 * kTileMargin, 2 * kTileMargin)) & image;
         tile_kp.clear();
-        impls_[size_t(t)]->detect(grey(tile), tile_kp, mask.empty() ? cv::Mat() : mask(tile));
+        {
+          const OpenCvScope cv_scope;
+          impls_[size_t(t)]->detect(grey(tile), tile_kp, mask.empty() ? cv::Mat() : mask(tile));
+        }
         for (cv::KeyPoint k : tile_kp) {
           k.pt += cv::Point2f(float(tile.x), float(tile.y));
           if (bucket.contains(cv::Point(int(k.pt.x), int(k.pt.y)))) found.push_back(k);
@@ -154,7 +158,10 @@ Status<MatchError> FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& m
   if (capped(cfg_.detector))
     if (auto st = detect_per_bucket(grey, mask, pool); !st) return st;
   try {
-    if (!capped(cfg_.detector)) impls_[0]->detect(grey, all_, mask);
+    if (!capped(cfg_.detector)) {
+      const OpenCvScope cv_scope;
+      impls_[0]->detect(grey, all_, mask);
+    }
     const float lo = float(border_);
     const float hi_x = float(grey.cols - 1 - border_), hi_y = float(grey.rows - 1 - border_);
     all_.erase(std::remove_if(all_.begin(), all_.end(),
@@ -168,6 +175,7 @@ Status<MatchError> FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& m
                             "from the border)",
                             to_string(cfg_.detector), grey.cols, grey.rows, border_));
     select_per_bucket(grey.cols, grey.rows, keypoints);
+    const OpenCvScope cv_scope;
     impls_[0]->compute(grey, keypoints, descriptors);
   } catch (const cv::Exception& e) {
     return fail(MatchError::OpenCv, strprintf("%s detection: %s", to_string(cfg_.detector), e.what()));
