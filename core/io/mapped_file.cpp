@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "core/common/strings.hpp"
 
@@ -29,9 +31,24 @@ IoStatus MappedFile::open(const std::filesystem::path& file) {
                 strprintf("%s: cannot open: %s", file.c_str(), std::strerror(err)));
   }
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+  if (::fstat(fd, &st) != 0) {  // EOVERFLOW: > 2 GiB with a 32-bit off_t (armhf)
+    const int err = errno;
+    ::close(fd);
+    return fail(IoError::Unreadable, strprintf("%s: cannot stat: %s", file.c_str(), std::strerror(err)));
+  }
+  if (!S_ISREG(st.st_mode)) {
     ::close(fd);
     return fail(IoError::Unreadable, strprintf("%s: not a regular file", file.c_str()));
+  }
+  // 64-bit off_t, 32-bit size_t (armhf with large-file support): fail rather than map a
+  // truncated length.
+  if constexpr (sizeof(st.st_size) > sizeof(size_t)) {
+    if (st.st_size > static_cast<decltype(st.st_size)>(std::numeric_limits<size_t>::max())) {
+      ::close(fd);
+      return fail(IoError::Unreadable,
+                  strprintf("%s: %jd bytes do not fit this target's address space", file.c_str(),
+                            static_cast<std::intmax_t>(st.st_size)));
+    }
   }
   if (st.st_size > 0) {
     int flags = MAP_PRIVATE;
