@@ -1,1 +1,1 @@
-rgbdmon_module(hal_import DEPS hal_clock core_io)
+rgbdmon_module(hal_import DEPS hal_instrument hal_clock core_io)

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/io/epoch_bundle.hpp"
+#include "core/io/jobxml.hpp"
 
 namespace hal::import {
 
@@ -22,25 +23,81 @@ core::Status<ImportError> BundleImporter::open() {
   return {};
 }
 
-core::Result<std::uint64_t, ImportError> BundleImporter::signature(const fs::path& dir, std::string& why) const {
-  auto meta = core::io::read_epoch_meta(dir);
+namespace {
+
+// The one *.jxl job file of an export directory, else empty and why.
+fs::path find_job_file(const fs::path& dir, std::string& why) {
+  std::error_code ec;
+  fs::path found;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() != ".jxl" || !it->is_regular_file(ec)) continue;
+    if (!found.empty()) {
+      why = dir.string() + ": more than one .jxl job file";
+      return {};
+    }
+    found = it->path();
+  }
+  if (ec) why = dir.string() + ": cannot list: " + ec.message();
+  else if (found.empty()) why = dir.string() + ": no epoch.json and no .jxl job file";
+  return found;
+}
+
+}  // namespace
+
+std::uint64_t BundleImporter::signature(const fs::path& dir, std::string& why,
+                                        std::optional<core::io::EpochMeta>* jobxml_meta) const {
+  std::error_code ec;
+  fs::path first = dir / "epoch.json";
+  const bool bundle = fs::exists(first, ec);
+  if (!bundle && (first = find_job_file(dir, why)).empty()) return 0;
+  auto meta = [&]() -> core::io::IoResult<core::io::EpochMeta> {
+    if (bundle) return core::io::read_epoch_meta(dir);
+    auto job = core::io::read_jobxml(first);
+    if (!job) return job.error();
+    return core::io::jobxml_epoch_meta(*job, dir);
+  }();
   if (!meta) {
     why = meta.message();
-    return std::uint64_t(0);
+    return 0;
   }
   std::uint64_t sig = 1469598103934665603ull;  // FNV-1a over sizes and times
-  for (const fs::path& f : {dir / "epoch.json", meta->image_file, meta->scan_file}) {
-    std::error_code ec;
+  for (const fs::path& f : {first, meta->image_file, meta->scan_file}) {
     const auto size = fs::file_size(f, ec);
     if (ec) {
       why = f.string() + ": " + ec.message();
-      return std::uint64_t(0);
+      return 0;
     }
     const auto time = fs::last_write_time(f, ec).time_since_epoch().count();
     for (std::uint64_t v : {std::uint64_t(size), std::uint64_t(time)}) sig = (sig ^ v) * 1099511628211ull;
   }
   why.clear();
+  if (!bundle && jobxml_meta) *jobxml_meta = std::move(*meta);
   return sig;
+}
+
+core::Result<fs::path, ImportError> BundleImporter::take(const fs::path& dir, const std::string& name,
+                                                         std::optional<core::io::EpochMeta>& job) {
+  std::error_code ec;
+  const fs::path target = cfg_.store_dir / name;
+  auto move = [&](const fs::path& from, const fs::path& to) -> core::Status<ImportError> {
+    fs::rename(from, to, ec);
+    if (ec) return core::fail(ImportError::Io, from.string() + " -> " + to.string() + ": cannot move: " + ec.message());
+    return {};
+  };
+  if (!job) {
+    if (auto st = move(dir, target); !st) return st.error();
+    return target;
+  }
+  const fs::path partial = cfg_.store_dir / ("." + name + ".partial");
+  fs::remove_all(partial, ec);  // left by an import that a power cut interrupted
+  if (auto st = move(dir, partial); !st) return st.error();
+  job->image_file = partial / job->image_file.lexically_relative(dir);
+  job->scan_file = partial / job->scan_file.lexically_relative(dir);
+  job->dir = partial;
+  if (auto st = core::io::write_epoch_meta(*job); !st)
+    return core::fail(ImportError::Io, partial.string() + ": cannot write epoch.json: " + st.message());
+  if (auto st = move(partial, target); !st) return st.error();
+  return target;
 }
 
 core::Result<std::optional<fs::path>, ImportError> BundleImporter::poll() {
@@ -61,7 +118,8 @@ core::Result<std::optional<fs::path>, ImportError> BundleImporter::poll() {
   for (const auto& name : names) {
     const fs::path dir = cfg_.watch_dir / name;
     std::string why;
-    const std::uint64_t sig = *signature(dir, why);
+    std::optional<core::io::EpochMeta> job;
+    const std::uint64_t sig = signature(dir, why, &job);
     auto s = std::find_if(seen_.begin(), seen_.end(), [&](const Seen& x) { return x.name == name; });
     if (!why.empty()) {
       if (s != seen_.end()) seen_.erase(s);
@@ -77,11 +135,10 @@ core::Result<std::optional<fs::path>, ImportError> BundleImporter::poll() {
       continue;
     }
     if (now - s->since < cfg_.settle) continue;
-    const fs::path target = cfg_.store_dir / name;
-    fs::rename(dir, target, ec);
-    if (ec) return core::fail(ImportError::Io, dir.string() + " -> " + target.string() + ": cannot move: " + ec.message());
+    auto taken = take(dir, name, job);
+    if (!taken) return taken.error();
     seen_.erase(s);
-    return std::optional<fs::path>(target);
+    return std::optional<fs::path>(*taken);
   }
   return std::optional<fs::path>();
 }

@@ -12,7 +12,14 @@
 //     two looks at least `settle` apart (a bundle copied in file by file, or a file still
 //     being written, is not taken until it stops changing).
 // Bundles that never become valid stay where they are and are reported once per change.
-// Trimble JobXML exports are not read yet (see the report of the cycle work).
+//
+// Trimble JobXML exports are taken the same way: a sub-directory without epoch.json that
+// holds one *.jxl job file and the image and scan files its ImageRecord and ScanningRecord
+// name (core/io/jobxml.hpp maps the job to an EpochMeta). Complete means: the job parses,
+// maps (image, camera, station, scan records present) and the .jxl, image and scan files
+// were unchanged for `settle`. It is taken by renaming it to <store>/.<name>.partial,
+// writing the contract's epoch.json into it there and renaming that to <store>/<name>: the
+// cycle only ever sees a whole contract bundle.
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -21,6 +28,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
+#include "core/io/epoch_bundle.hpp"
 #include "hal/clock/clock.hpp"
 
 namespace hal::import {
@@ -55,8 +63,13 @@ class BundleImporter {
     std::uint64_t signature = 0;  // sizes and times of the bundle's files
     clock::TimePoint since{};     // when the signature was first seen
   };
-  // The bundle's signature, or a reason why it is not complete.
-  core::Result<std::uint64_t, ImportError> signature(const std::filesystem::path& dir, std::string& why) const;
+  // The export's signature (sizes and times of its files), 0 and a reason why it is not
+  // complete; for a JobXML export also its epoch (meta, else nullopt).
+  std::uint64_t signature(const std::filesystem::path& dir, std::string& why,
+                          std::optional<core::io::EpochMeta>* jobxml_meta) const;
+  // Moves a complete export into the store (for JobXML with its epoch.json written there).
+  core::Result<std::filesystem::path, ImportError> take(const std::filesystem::path& dir, const std::string& name,
+                                                     std::optional<core::io::EpochMeta>& jobxml_meta);
 
   ImportConfig cfg_;
   clock::Clock& clock_;
