@@ -6,4 +6,7 @@
 set(CMAKE_SYSTEM_PROCESSOR armv7l)
 set(RGBDMON_TRIPLET arm-linux-gnueabihf)
 set(RGBDMON_QEMU qemu-arm)
+# GCC's ARM-only note "parameter passing for argument of type ... changed in GCC 7.1" (-Wpsabi)
+# is about linking with code built by GCC < 7.1; everything here is built by GCC 12.
+set(CMAKE_CXX_FLAGS_INIT "-Wno-psabi")
 include(${CMAKE_CURRENT_LIST_DIR}/debian-multiarch.cmake)
