@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/common/opencv_scope.hpp"
 #include "core/common/strings.hpp"
 
 namespace core::report {
@@ -12,6 +14,7 @@ namespace {
 
 ReportStatus write_png(const std::filesystem::path& file, const cv::Mat& img) {
   try {
+    const OpenCvScope cv_scope;
     if (!cv::imwrite(file.string(), img)) return fail(ReportError::Write, strprintf("cannot write %s", file.c_str()));
   } catch (const cv::Exception& e) {
     return fail(ReportError::Encode, strprintf("cannot encode %s: %s", file.c_str(), e.what()));
@@ -32,32 +35,38 @@ double nice_floor(double x) {
 ReportStatus write_vector_plot(const std::filesystem::path& file, const cv::Mat& grey,
                                const pipeline::EpochResult& r, int max_width) {
   const double scale = grey.cols > max_width ? double(max_width) / grey.cols : 1.0;
-  cv::Mat small, img;
-  cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
-  cv::cvtColor(small, img, cv::COLOR_GRAY2BGR);
+  cv::Mat img;
   double longest = 0;
   for (const auto& p : r.points) longest = std::max(longest, std::hypot(p.d_mm.x(), p.d_mm.z()));
   if (longest <= 0) longest = 1;
-  const double px_per_mm = 0.06 * img.cols / longest;  // exaggeration
-  for (const auto& p : r.points) {
-    const cv::Point2d a(p.ref_u * scale, p.ref_v * scale);
-    // image right ~ +x (East) for a camera looking North, image down = -h
-    const cv::Point2d b = a + cv::Point2d(p.d_mm.x() * px_per_mm, -p.d_mm.z() * px_per_mm);
-    const cv::Scalar colour = p.test.significant ? cv::Scalar(0, 0, 230) : cv::Scalar(230, 120, 0);
-    cv::arrowedLine(img, a, b, colour, 1, cv::LINE_AA, 0, 0.2);
+  char bar_label[64], summary[128];
+  try {
+    const OpenCvScope cv_scope;
+    cv::Mat small;
+    cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
+    cv::cvtColor(small, img, cv::COLOR_GRAY2BGR);
+    const double px_per_mm = 0.06 * img.cols / longest;  // exaggeration
+    for (const auto& p : r.points) {
+      const cv::Point2d a(p.ref_u * scale, p.ref_v * scale);
+      // image right ~ +x (East) for a camera looking North, image down = -h
+      const cv::Point2d b = a + cv::Point2d(p.d_mm.x() * px_per_mm, -p.d_mm.z() * px_per_mm);
+      const cv::Scalar colour = p.test.significant ? cv::Scalar(0, 0, 230) : cv::Scalar(230, 120, 0);
+      cv::arrowedLine(img, a, b, colour, 1, cv::LINE_AA, 0, 0.2);
+    }
+    // scale bar
+    const double bar_mm = nice_floor(longest);
+    const int x0 = 20, y0 = img.rows - 25;
+    cv::rectangle(img, {x0 - 8, y0 - 30}, {x0 + int(bar_mm * px_per_mm) + 190, y0 + 12}, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::line(img, {x0, y0}, {x0 + int(bar_mm * px_per_mm), y0}, cv::Scalar(0, 0, 0), 3);
+    std::snprintf(bar_label, sizeof bar_label, "%g mm (x%.0f)", bar_mm, px_per_mm / scale * r.gsd_mm);
+    cv::putText(img, bar_label, {x0, y0 - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    std::snprintf(summary, sizeof summary, "%zu points, dh mean %.3f mm, sd %.3f mm; red = significant",
+                  r.points.size(), r.dh.mean, r.dh.sd);
+    cv::putText(img, summary, {x0 + int(bar_mm * px_per_mm) + 10, y0 + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  } catch (const cv::Exception& e) {
+    return fail(ReportError::Encode, strprintf("cannot draw %s: %s", file.c_str(), e.what()));
   }
-  // scale bar
-  const double bar_mm = nice_floor(longest);
-  const int x0 = 20, y0 = img.rows - 25;
-  cv::rectangle(img, {x0 - 8, y0 - 30}, {x0 + int(bar_mm * px_per_mm) + 190, y0 + 12}, cv::Scalar(255, 255, 255), cv::FILLED);
-  cv::line(img, {x0, y0}, {x0 + int(bar_mm * px_per_mm), y0}, cv::Scalar(0, 0, 0), 3);
-  cv::putText(img, strprintf("%g mm (x%.0f)", bar_mm, px_per_mm / scale * r.gsd_mm), {x0, y0 - 10},
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img,
-              strprintf("%zu points, dh mean %.3f mm, sd %.3f mm; red = significant", r.points.size(), r.dh.mean,
-                        r.dh.sd),
-              {x0 + int(bar_mm * px_per_mm) + 10, y0 + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
   return write_png(file, img);
 }
 

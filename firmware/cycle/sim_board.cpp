@@ -102,7 +102,7 @@ core::Status<DeviceError> SimBoard::start() {
   hal::import::ImportConfig ic;
   ic.watch_dir = import_dir_;
   ic.store_dir = store_dir_;
-  ic.settle = std::chrono::milliseconds(50);
+  ic.settle = opt_.import_settle;
   importer_ = std::make_unique<hal::import::BundleImporter>(ic, steady_);
   if (auto st = importer_->open(); !st) return core::fail(DeviceError::Io, st.message());
   return {};

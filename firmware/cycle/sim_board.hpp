@@ -40,6 +40,10 @@ struct SimBoardOptions {
   int supersample = 2;
   long scan_points = 0;  // 0 = 3/4 of the capacity
   std::uint64_t seed = 1;
+  // The importer's settle time. The simulated export is renamed into place complete, so 0
+  // is safe: the bundle is then taken at the second look (the allocation test uses it, for
+  // the same number of polls in every epoch).
+  std::chrono::milliseconds import_settle{50};
 };
 
 class SimBoard {

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "hal/sim/simulation_scope.hpp"
+
 namespace firmware::cycle {
 
 namespace fs = std::filesystem;
@@ -13,6 +15,7 @@ SimExportingStation::SimExportingStation(hal::instrument::MultiStation& driver, 
 
 core::Status<InstrumentError> SimExportingStation::take_image() {
   if (auto st = driver_.take_image(); !st) return st;
+  const hal::sim::SimulationScope sim_scope;  // the simulated instrument's export
   const int loads = int(sim_.config().loads_mm.size());
   const int index = loads ? step_ % loads : 0;
   char name[32];

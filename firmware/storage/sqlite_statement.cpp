@@ -1,11 +1,14 @@
 #include "firmware/storage/sqlite_statement.hpp"
 
+#include "core/common/thread_scope.hpp"
+
 namespace firmware::storage {
 
 SqliteStatement::~SqliteStatement() { finalize(); }
 
 int SqliteStatement::prepare(sqlite3* db, const char* sql) {
   finalize();
+  const core::LibraryScope sqlite_scope;
   return sqlite3_prepare_v3(db, sql, -1, SQLITE_PREPARE_PERSISTENT, &s_, nullptr);
 }
 
@@ -19,6 +22,7 @@ void SqliteStatement::ready() {
 }
 
 void SqliteStatement::reset() {
+  const core::LibraryScope sqlite_scope;
   sqlite3_reset(s_);
   sqlite3_clear_bindings(s_);
   used_ = false;
@@ -45,12 +49,14 @@ SqliteStatement& SqliteStatement::bind(int i, std::optional<double> v) {
 
 SqliteStatement& SqliteStatement::bind(int i, std::string_view v) {
   ready();
+  const core::LibraryScope sqlite_scope;  // SQLITE_TRANSIENT: SQLite copies the text
   sqlite3_bind_text(s_, i, v.data(), int(v.size()), SQLITE_TRANSIENT);
   return *this;
 }
 
 int SqliteStatement::step() {
   used_ = true;
+  const core::LibraryScope sqlite_scope;
   return sqlite3_step(s_);
 }
 

@@ -5,6 +5,8 @@
 #include <thread>
 #include <vector>
 
+#include "hal/sim/simulation_scope.hpp"
+
 namespace hal::sim {
 
 void Renderer::render(const core::geometry::Camera& camera, const core::geometry::Vec3& camera_local,
@@ -30,7 +32,10 @@ void Renderer::render(const core::geometry::Camera& camera, const core::geometry
     }
   };
   std::vector<std::thread> pool;
-  for (int i = 1; i < threads_; ++i) pool.emplace_back(work);
+  for (int i = 1; i < threads_; ++i) pool.emplace_back([&] {
+    const SimulationScope sim_scope;
+    work();
+  });
   work();
   for (auto& t : pool) t.join();
 }

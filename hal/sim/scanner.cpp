@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "hal/sim/simulation_scope.hpp"
+
 namespace hal::sim {
 
 using namespace core::geometry;
@@ -97,7 +99,10 @@ ScanStats Scanner::scan(const Scene& scene, uint64_t seed, core::io::PointCloud&
     }
   };
   std::vector<std::thread> pool;
-  for (int i = 1; i < threads_; ++i) pool.emplace_back(work);
+  for (int i = 1; i < threads_; ++i) pool.emplace_back([&] {
+    const SimulationScope sim_scope;
+    work();
+  });
   work();
   for (auto& t : pool) t.join();
   ScanStats st;

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <chrono>
 
+#include "hal/sim/simulation_scope.hpp"
+
 namespace hal::simdev {
 
 SimSerialDevice::~SimSerialDevice() { stop(); }
@@ -65,6 +67,7 @@ void SimSerialDevice::send(std::string_view text) {
 }
 
 void SimSerialDevice::run() {
+  const hal::sim::SimulationScope sim_scope;  // the device's thread
   uint8_t buf[256];
   while (running_) {
     int fd;
