@@ -5,6 +5,7 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "core/common/opencv_scope.hpp"
 #include "core/common/strings.hpp"
 #include "core/fusion/neighbourhood.hpp"
 #include "core/fusion/plane_fit.hpp"
@@ -100,13 +101,17 @@ Status<FusionError> DepthFusion::build(const geometry::Camera& camera, const io:
 void DepthFusion::mark_roi(size_t kept) {
   roi_ = cv::Mat(camera_.height(), camera_.width(), CV_8U, roi_buf_.data);
   tmp_ = cv::Mat(camera_.height(), camera_.width(), CV_8U, tmp_buf_.data);
-  roi_.setTo(0);
+  {
+    const OpenCvScope cv_scope;
+    roi_.setTo(0);
+  }
   const double cell_area = double(grid_.cell_px()) * grid_.cell_px();
   spacing_px_ = std::sqrt(double(grid_.occupied_cells()) * cell_area / double(kept));
   for (size_t i = 0; i < kept; ++i) roi_.data[pixel_index(projected_[i], roi_.cols, roi_.rows)] = 255;
   // Closing fills the space between neighbouring points, opening then drops specks.
   const int iterations = std::max(1, int(std::ceil(spacing_px_)));
   const cv::Point anchor(-1, -1);
+  const OpenCvScope cv_scope;
   cv::dilate(roi_, tmp_, cv::Mat(), anchor, iterations);
   cv::erode(tmp_, roi_, cv::Mat(), anchor, iterations);
   cv::erode(roi_, tmp_, cv::Mat(), anchor, iterations);

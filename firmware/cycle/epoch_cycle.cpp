@@ -63,6 +63,9 @@ core::Status<CycleError> EpochCycle::start() {
   wire_summary_.appliance_id = config_.appliance_id;
   wire_summary_.software_version = "rgbdmon";
   meta_.sensors.reserve(8);
+  station_.points.reserve(config_.control_points.size());
+  last_.record.time.reserve(32);
+  last_.record.status.reserve(16);
   next_due_ = dev_.schedule_clock->now();
 
   auto ref = db_.reference();
@@ -78,19 +81,19 @@ core::Status<CycleError> EpochCycle::start() {
   return {};
 }
 
-std::string EpochCycle::iso_time() const {
+void EpochCycle::iso_time(std::string& out) const {
   const auto since = std::chrono::duration_cast<std::chrono::seconds>(dev_.schedule_clock->now().time_since_epoch());
   const std::time_t t = std::time_t(time_base_s_ + since.count());
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
+  out = buf;
 }
 
 void EpochCycle::record_event(const char* level, const std::string& message) {
   storage::EventRecord e;
-  e.time = iso_time();
+  iso_time(e.time);
   e.level = level;
   e.source = "cycle";
   e.message = message;
@@ -118,8 +121,16 @@ EpochCycle::Step EpochCycle::enter(CycleState s) {
 }
 
 const EpochSummary& EpochCycle::run_epoch_now() {
-  last_ = EpochSummary{};
-  last_.record.time = iso_time();
+  {  // a fresh summary whose strings keep their buffers (reserved in start())
+    auto& r = last_.record;
+    std::string time = std::move(r.time), status = std::move(r.status), reason = std::move(r.reason);
+    last_ = EpochSummary{};
+    r.time = std::move(time);
+    r.status = std::move(status);
+    r.reason = std::move(reason);
+    r.reason.clear();
+  }
+  iso_time(last_.record.time);
   last_.record.status = "ok";
   processed_ = false;
   state_ = CycleState::Wake;  // from here on the console gets Busy
@@ -182,8 +193,9 @@ EpochCycle::Step EpochCycle::wait_instrument() {
                                          " pings: " + last);
 }
 
-core::Result<console::StationCheck, ControlError> EpochCycle::measure_control_points() {
-  console::StationCheck check;
+EpochCycle::Step EpochCycle::measure_control_points() {
+  auto& check = station_;
+  check.points.clear();  // reserved in start()
   check.tolerance_mm = config_.station_tolerance_mm;
   check.ok = true;
   auto& ins = *dev_.instrument;
@@ -216,13 +228,13 @@ core::Result<console::StationCheck, ControlError> EpochCycle::measure_control_po
     check.ok = check.ok && c.ok;
     check.points.push_back(std::move(c));
   }
-  return check;
+  return {};
 }
 
 EpochCycle::Step EpochCycle::station_check() {
   station_residual_mm_ = 0;
-  auto check = measure_control_points();
-  if (!check) return check.error();
+  if (auto st = measure_control_points(); !st) return st;
+  const auto* check = &station_;
   for (const auto& p : check->points) station_residual_mm_ = std::max(station_residual_mm_, p.deviation_mm);
   if (check->ok) return {};
   std::string why = "station moved beyond " + fmt("%.1f mm", check->tolerance_mm) + ":";
@@ -256,7 +268,7 @@ EpochCycle::Step EpochCycle::load_bundle(const fs::path& dir) {
   auto meta = core::io::read_epoch_meta(dir);
   if (!meta) return fail(ControlError::Failed, meta.message());
   meta_ = std::move(meta.value());
-  if (auto st = core::io::read_grey_image(meta_.image_file, grey_); !st) return fail(ControlError::Failed, st.message());
+  if (auto st = image_reader_.read(meta_.image_file, grey_); !st) return fail(ControlError::Failed, st.message());
   cloud_.origin = meta_.station;
   if (auto st = core::io::read_point_cloud(meta_.scan_file, cloud_); !st) return fail(ControlError::Failed, st.message());
   return {};
@@ -491,9 +503,10 @@ core::Result<console::InstrumentInfo, ControlError> EpochCycle::ping_instrument(
 core::Result<console::StationCheck, ControlError> EpochCycle::check_station() {
   if (state_ != CycleState::Sleeping) return fail(ControlError::Busy, std::string("epoch cycle is in step ") + to_string(state_));
   if (auto st = power_on(); !st) return st.error();
-  auto r = measure_control_points();
+  auto st = measure_control_points();
   (void)power_down();
-  return r;
+  if (!st) return st.error();
+  return station_;
 }
 
 std::vector<console::SelfTestItem> EpochCycle::self_test() {
@@ -515,6 +528,7 @@ void EpochCycle::config_changed(const core::config::Config& config) {
   config_.schedule_interval_s = config.schedule_interval_s;
   config_.station_tolerance_mm = config.station_tolerance_mm;
   config_.control_points = config.control_points;
+  station_.points.reserve(config_.control_points.size());
   config_.alarm_dh_limit_mm = config.alarm_dh_limit_mm;
   config_.alarm_significance = config.alarm_significance;
 }

@@ -28,6 +28,7 @@
 
 #include "core/config/config.hpp"
 #include "core/io/epoch_bundle.hpp"
+#include "core/io/image_file.hpp"
 #include "core/io/point_cloud.hpp"
 #include "core/pipeline/epoch_processor.hpp"
 #include "core/wire/epoch_record.hpp"
@@ -107,8 +108,8 @@ class EpochCycle final : public console::ApplianceControl {
 
   Step enter(CycleState s);  // runs the step of s (with the between-steps hook first)
   void record_event(const char* level, const std::string& message);
-  std::string iso_time() const;
-  core::Result<console::StationCheck, console::ControlError> measure_control_points();
+  void iso_time(std::string& out) const;
+  Step measure_control_points();  // into station_
   Step load_bundle(const std::filesystem::path& dir);
   Step load_reference(std::int64_t id);
   void count_alarm_candidates();
@@ -131,6 +132,7 @@ class EpochCycle final : public console::ApplianceControl {
   core::pipeline::ProcessorConfig proc_cfg_;
   std::unique_ptr<core::pipeline::EpochProcessor> processor_;
   core::io::EpochMeta meta_;
+  core::io::GreyImageReader image_reader_;
   cv::Mat grey_;
   core::io::PointCloud cloud_;
   std::filesystem::path bundle_;  // the bundle taken this epoch (in the import store)
@@ -141,6 +143,7 @@ class EpochCycle final : public console::ApplianceControl {
   std::vector<storage::ResultRow> rows_;
   core::wire::EpochSummary wire_summary_;
   std::vector<core::wire::PointDisplacement> wire_points_;
+  console::StationCheck station_;  // the last station check
   double station_residual_mm_ = 0;
   EpochSummary last_;
 };

@@ -1,6 +1,7 @@
 #include "firmware/storage/storage.hpp"
 
 #include "core/common/strings.hpp"
+#include "core/common/thread_scope.hpp"
 
 namespace firmware::storage {
 
@@ -68,6 +69,7 @@ StorageStatus Storage::sql_error(const char* what) {
 }
 
 StorageStatus Storage::exec(const char* sql, const char* what) {
+  const core::LibraryScope sqlite_scope;
   if (sqlite3_exec(db_, sql, nullptr, nullptr, nullptr) != SQLITE_OK) return sql_error(what);
   return {};
 }
@@ -90,7 +92,11 @@ StorageStatus Storage::open(const std::filesystem::path& db_file) {
     return st;
   }
   sqlite3_busy_timeout(db_, 5000);  // the uplink and an attached console share the file
-  if (auto st = exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON;", "pragmas"); !st)
+  // cache_size: SQLite's page cache is bounded at 512 KiB (filled during the first epochs;
+  // after that the heap stays flat; the default of 2 MB took ~6 epochs to fill).
+  if (auto st = exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA foreign_keys=ON; "
+                     "PRAGMA cache_size=-512;", "pragmas");
+      !st)
     return st;
   if (auto st = exec(kSchema, "create tables"); !st) return st;
   const std::string get_epoch = strprintf("SELECT %s FROM epochs WHERE id=?1", kEpochCols);
