@@ -1,49 +1,62 @@
-// Heap use of the epoch cycle after warm-up. Global operator new/delete are replaced in
-// this executable; the counts per step of one epoch are printed. They include OpenCV's
-// internal temporaries, SQLite, the file system calls and, in "image and scan", the
-// simulated instrument rendering and writing its bundle in this process; the cycle's own
-// per-epoch strings and paths are among them. Asserted: the live heap does not grow from
-// one epoch to the next (the buffers were reserved at start-up and are reused).
+// Heap use of the epoch cycle after warm-up, with the global allocation functions replaced
+// (tests/bench/alloc_counter: operator new/delete and the malloc family). Every allocation
+// is attributed by the thread scope it happens in: the project's own code, OpenCV's
+// internal temporaries (core::OpenCvScope), C libraries (core::LibraryScope: SQLite), the
+// simulated devices (hal::sim::SimulationScope: the simulated beam rendering and exporting
+// its bundle in this process, the simulated instrument, LVDT and GPIO threads).
+// Asserted after warm-up (epochs 1 and 2: the reference, the first processed epoch): the
+// own code's allocations per step of an epoch are exactly kOwnPerStep below (0 except the
+// steps named there), and the live heap does not grow from one epoch to the next. The
+// other sources are printed as figures.
+// RGBDMON_ALLOC_TRACE=1 prints a backtrace of every own allocation in the measured epochs
+// (resolve the exe offsets with addr2line -f -C -e firmware_cycle_alloc_test).
 #include <gtest/gtest.h>
-#include <malloc.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <new>
 
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/cycle/sim_board.hpp"
+#include "tests/bench/alloc_counter.hpp"
 #include "tests/hal/common/temp_dir.hpp"
-
-namespace {
-std::atomic<long long> g_news{0}, g_live{0};
-}
-
-void* operator new(size_t n) {
-  void* p = std::malloc(n ? n : 1);
-  if (!p) throw std::bad_alloc();
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  g_live.fetch_add(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
-  return p;
-}
-void* operator new[](size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept {
-  if (!p) return;
-  g_live.fetch_sub(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
-  std::free(p);
-}
-void operator delete[](void* p) noexcept { operator delete(p); }
-void operator delete(void* p, size_t) noexcept { operator delete(p); }
-void operator delete[](void* p, size_t) noexcept { operator delete(p); }
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace firmware;
+using bench::AllocSource;
 
-TEST(EpochCycleHeap, LiveHeapDoesNotGrowPerEpoch) {
+constexpr int kStates = int(cycle::CycleState::PowerDown) + 1;
+
+// The own allocations (operator new + malloc family) per step of one epoch after warm-up
+// that are not removed yet, exactly; every other step makes none.
+size_t expected_own(cycle::CycleState s) {
+  switch (s) {
+    // TermiosSerialPort sees the hang-up of the power-cycled instrument and reopens it;
+    // lost() builds the error message (two std::string) that the reopen then discards.
+    case cycle::CycleState::WaitInstrument: return 2;
+    // BundleImporter::poll, two looks: std::filesystem::directory_iterator and a path per
+    // entry, the sorted names, and per look core::io::read_epoch_meta (the JSON tree of
+    // epoch.json, its paths); then load_bundle's read_epoch_meta of the taken bundle.
+    case cycle::CycleState::Acquire: return 306;
+    // core::fusion::DepthFusion::sample: the message (strprintf) of a rejected sample.
+    case cycle::CycleState::Process: return 1;
+    // the reports: fs::path operator/ and create_directories for reports/<id>, fopen's
+    // FILE and buffer of displacements.csv; the raw files: directory_iterator over the
+    // bundle and its paths (RawRing::store_file itself allocates nothing), remove_all.
+    case cycle::CycleState::Persist: return 66;
+    default: return 0;
+  }
+}
+
+// Own allocations (operator new + malloc family) so far.
+size_t own_calls() {
+  const auto c = bench::alloc_counts(AllocSource::Own);
+  return c.news + c.mallocs;
+}
+
+TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
   rgbdmon_test::TempDir tmp;
   const fs::path data = tmp.file("data");
   fs::create_directories(data);
@@ -54,7 +67,9 @@ TEST(EpochCycleHeap, LiveHeapDoesNotGrowPerEpoch) {
   c.alarm_dh_limit_mm = 5.0;
   c.alarm_significance = 0.05;
   c.capacities = {648, 486, 60000, 5000, 16};
-  c.instrument = {"sim", "auto", 115200};
+  c.instrument.protocol = "sim";
+  c.instrument.path = "auto";
+  c.instrument.baud = 115200;
   c.lvdt.baud = 9600;
   c.lvdt.address = 1;
   c.lvdt.function = 3;
@@ -64,46 +79,61 @@ TEST(EpochCycleHeap, LiveHeapDoesNotGrowPerEpoch) {
   storage::RawRing ring;
   ASSERT_TRUE(ring.open(data / "raw", 64u << 20, 32));
   cycle::SimBoardOptions opt;
-  opt.loads_mm = {0, 1, 1, 1, 1};  // below the alarm limit: no re-measurement
+  opt.loads_mm = {0, 1, 1, 1, 1, 1};  // below the alarm limit: no re-measurement
   opt.scan_points = 40000;
+  opt.import_settle = std::chrono::milliseconds(0);  // two looks per epoch: the same count each epoch
   cycle::SimBoard board(c, data, opt);
   ASSERT_TRUE(board.start());
   cycle::CycleSettings s;
   s.power_settle = std::chrono::milliseconds(10);
-  s.reports = false;
   cycle::EpochCycle cyc(c, board.devices(), db, ring, data, s);
   ASSERT_TRUE(cyc.start());
 
-  // per step: the calls of operator new between entering one step and the next
-  // (the hook runs before each step; the calls since the last hook belong to the step the
-  // cycle is still in; the last step's calls are added after the epoch)
-  long long mark = 0;
-  long long per_state[int(cycle::CycleState::PowerDown) + 1] = {};
+  // Own calls per step: the hook runs before each step; the calls since the last hook
+  // belong to the step the cycle is still in (the last step's are added after the epoch).
+  size_t mark = 0;
+  size_t per_state[kStates] = {};
   cyc.set_between_steps([&] {
-    const long long now = g_news.load();
+    const size_t now = own_calls();
     per_state[int(cyc.state())] += now - mark;
     mark = now;
   });
-  long long live_after[5] = {}, news[5] = {};
-  for (int i = 0; i < 5; ++i) {
+  constexpr int kWarmUp = 2, kEpochs = 5;
+  const bool trace = std::getenv("RGBDMON_ALLOC_TRACE") != nullptr;
+  long long live_after[kEpochs] = {};
+  for (int i = 0; i < kEpochs; ++i) {
     if (i) cyc.sleep_until_next();
+    const bool measured = i >= kWarmUp;
     std::fill(std::begin(per_state), std::end(per_state), 0);
-    const long long n0 = g_news.load();
-    mark = n0;
+    bench::alloc_reset();
+    bench::alloc_counting(true);
+    if (measured && trace) bench::alloc_trace_own(true);
+    mark = 0;
     const auto& e = cyc.run_epoch_now();
-    per_state[int(cycle::CycleState::PowerDown)] += g_news.load() - mark;
+    per_state[int(cycle::CycleState::PowerDown)] += own_calls() - mark;
+    bench::alloc_trace_own(false);
+    bench::alloc_counting(false);
+    live_after[i] = bench::alloc_live_bytes();
     ASSERT_EQ(e.record.status, "ok") << e.record.reason;
-    news[i] = g_news.load() - n0;
-    live_after[i] = g_live.load();
-    if (i == 4) {
-      std::printf("operator new calls in epoch %d (after warm-up): %lld\n", i + 1, news[i]);
-      for (int k = 1; k <= int(cycle::CycleState::PowerDown); ++k)
-        std::printf("  %-20s %lld\n", cycle::to_string(cycle::CycleState(k)), per_state[k]);
+    if (!measured) continue;
+    std::printf("epoch %d (after warm-up), heap allocations by source:\n", i + 1);
+    for (int k = 0; k < bench::kAllocSources; ++k) {
+      const auto n = bench::alloc_counts(AllocSource(k));
+      std::printf("  %-32s operator new %6zu  malloc-family %6zu  %10zu bytes\n", bench::to_string(AllocSource(k)),
+                  n.news, n.mallocs, n.bytes);
     }
+    std::printf("  own calls per step:");
+    for (int k = 1; k < kStates; ++k)
+      if (per_state[k]) std::printf(" %s %zu", cycle::to_string(cycle::CycleState(k)), per_state[k]);
+    std::printf("\n");
+    for (int k = 1; k < kStates; ++k)
+      EXPECT_EQ(per_state[k], expected_own(cycle::CycleState(k)))
+          << "epoch " << i + 1 << ", step " << cycle::to_string(cycle::CycleState(k))
+          << ": own heap allocations changed (RGBDMON_ALLOC_TRACE=1 shows where)";
+    EXPECT_GT(bench::alloc_counts(AllocSource::Simulation).news, 0u);  // the counter and the scopes work
   }
   std::printf("live heap after epochs 3, 4, 5: %lld, %lld, %lld bytes\n", live_after[2], live_after[3], live_after[4]);
   EXPECT_LT(live_after[4] - live_after[2], 256 * 1024) << "the live heap grows per epoch";
-  EXPECT_GT(news[4], 0);  // the counter works (the figure above is the report)
 }
 
 }  // namespace
