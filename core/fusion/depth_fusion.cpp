@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/opencv_scope.hpp"
+#include "core/common/opencv_scope.hpp"
 #include "core/common/strings.hpp"
 #include "core/fusion/neighbourhood.hpp"
 #include "core/fusion/plane_fit.hpp"
@@ -45,10 +46,6 @@ const char* to_string(FusionError e) {
 
 DepthFusion::DepthFusion(const FusionConfig& cfg, const Capacities& cap) : cfg_(cfg), cap_(cap) {
   projected_.reserve(cap.max_points);
-  const size_t pixels = size_t(cap.max_width) * size_t(cap.max_height);
-  nearest_.reserve(pixels);
-  (void)nearest_.try_resize(pixels);
-  std::fill(nearest_.begin(), nearest_.end(), -1);
   grid_.reserve(cap.max_width, cap.max_height, cfg.cell_px, cap.max_points);
   roi_buf_.create(cap.max_height, cap.max_width, CV_8U);
   tmp_buf_.create(cap.max_height, cap.max_width, CV_8U);
@@ -67,28 +64,19 @@ Status<FusionError> DepthFusion::build(const geometry::Camera& camera, const io:
                                                          cloud.points.size(), cap_.max_points));
   camera_ = camera;
 
-  // Project every point once; per pixel remember the nearest (z-buffer).
+  // Project every point once, sort them into cells, keep the nearest of each pixel.
   projected_.clear();
   const Eigen::Vector3d base = cloud.origin - camera.center();
   for (const Eigen::Vector3f& p : cloud.points) {
     const Eigen::Vector3d off = base + p.cast<double>();
     geometry::Pixel px;
     if (!camera.project_offset(off, px) || !camera.inside(px)) continue;
-    const ScanPoint sp{float(px.u), float(px.v), float(off.norm()), float(off.x()), float(off.y()), float(off.z())};
-    const int pix = pixel_index(sp, w, h);
-    const int i = int(projected_.size());
-    (void)projected_.try_push(sp);  // fits: at most cloud.points.size() <= max_points
-    int& best = nearest_[pix];
-    if (best < 0 || sp.range < projected_[best].range) best = i;
+    // fits: at most cloud.points.size() <= max_points
+    (void)projected_.try_push(
+        ScanPoint{float(px.u), float(px.v), float(off.norm()), float(off.x()), float(off.y()), float(off.z())});
   }
-  // Keep the nearest point of each pixel (in place; indices in nearest_ are the original
-  // ones, and a kept point only moves down), then clear the z-buffer for the next build.
-  size_t kept = 0;
-  for (size_t i = 0; i < projected_.size(); ++i)
-    if (nearest_[pixel_index(projected_[i], w, h)] == int(i)) projected_[kept++] = projected_[i];
-  for (size_t i = 0; i < kept; ++i) nearest_[pixel_index(projected_[i], w, h)] = -1;
-  (void)projected_.try_resize(kept);
-  grid_.assign(projected_.data(), kept, w, h);
+  grid_.assign(projected_.data(), projected_.size(), w, h);
+  const size_t kept = grid_.keep_nearest();
   spacing_px_ = 0;
   if (kept == 0)
     return fail(FusionError::NoCoverage,
@@ -107,7 +95,7 @@ void DepthFusion::mark_roi(size_t kept) {
   }
   const double cell_area = double(grid_.cell_px()) * grid_.cell_px();
   spacing_px_ = std::sqrt(double(grid_.occupied_cells()) * cell_area / double(kept));
-  for (size_t i = 0; i < kept; ++i) roi_.data[pixel_index(projected_[i], roi_.cols, roi_.rows)] = 255;
+  for (size_t i = 0; i < kept; ++i) roi_.data[pixel_index(grid_.points()[i], roi_.cols, roi_.rows)] = 255;
   // Closing fills the space between neighbouring points, opening then drops specks.
   const int iterations = std::max(1, int(std::ceil(spacing_px_)));
   const cv::Point anchor(-1, -1);

@@ -3,7 +3,7 @@
 //
 // build(): projects every scan point once (O(N)) into a grid of cells over the image
 // (counting sort into CSR buckets, buffers reserved at construction), keeps per pixel only
-// the nearest point (occlusion), and marks the ROI covered by the scan.
+// the nearest point (occlusion, one cell at a time), and marks the ROI covered by the scan.
 // sample(): D at a sub-pixel location from a robust local plane fit (plane_fit.hpp) to the
 // neighbouring scan points (neighbourhood.hpp) of the front-most surface that encloses the
 // location: points across a depth edge and mixed returns between two surfaces are rejected,
@@ -94,8 +94,7 @@ class DepthFusion {
   Capacities cap_;
   cv::Mat roi_;
   geometry::Camera camera_;
-  BoundedVector<ScanPoint> projected_;  // in the image, input order
-  BoundedVector<int> nearest_;          // per pixel (row-major): index into projected_, -1 = none
+  BoundedVector<ScanPoint> projected_;  // in the image, input order (before occlusion)
   ScanGrid grid_;
   cv::Mat roi_buf_, tmp_buf_, tmp_;     // backing stores of the largest image, headers of the current
   double spacing_px_ = 0;

@@ -13,7 +13,11 @@ void ScanGrid::reserve(int max_width, int max_height, int cell_px, size_t max_po
   start_.reserve(cells + 1);
   fill_.reserve(cells);
   sorted_.reserve(max_points);
+  nearest_.reserve(size_t(cell_px) * size_t(cell_px));
+  (void)nearest_.try_resize(nearest_.capacity());
 }
+
+int ScanGrid::pixel(float p, int size) { return std::clamp(int(std::floor(p + 0.5f)), 0, size - 1); }
 
 int ScanGrid::clamp_cell(double p, int cells) const {
   // Pixel centres are at integers, pixel k covers [k - 0.5, k + 0.5).
@@ -22,13 +26,18 @@ int ScanGrid::clamp_cell(double p, int cells) const {
 }
 
 void ScanGrid::assign(const ScanPoint* pts, size_t n, int width, int height) {
+  width_ = width;
+  height_ = height;
   cells_x_ = (width + cell_px_ - 1) / cell_px_;
   cells_y_ = (height + cell_px_ - 1) / cell_px_;
   const size_t cells = size_t(cells_x_) * size_t(cells_y_);
   [[maybe_unused]] const bool fits = start_.try_resize(cells + 1) && fill_.try_resize(cells) && sorted_.try_resize(n);
   assert(fits && "ScanGrid::assign beyond the reserved capacity");
   std::fill(start_.begin(), start_.end(), 0);
-  auto cell_of = [&](const ScanPoint& p) { return cell_row(p.v) * cells_x_ + cell_col(p.u); };
+  // by the point's pixel, as keep_nearest() sees it
+  auto cell_of = [&](const ScanPoint& p) {
+    return pixel(p.v, height) / cell_px_ * cells_x_ + pixel(p.u, width) / cell_px_;
+  };
   for (size_t i = 0; i < n; ++i) ++start_[cell_of(pts[i]) + 1];
   occupied_ = 0;
   for (size_t c = 0; c < cells; ++c) {
@@ -37,6 +46,38 @@ void ScanGrid::assign(const ScanPoint* pts, size_t n, int width, int height) {
     fill_[c] = start_[c];
   }
   for (size_t i = 0; i < n; ++i) sorted_[fill_[cell_of(pts[i])]++] = pts[i];
+}
+
+size_t ScanGrid::keep_nearest() {
+  const size_t cells = size_t(cells_x_) * size_t(cells_y_);
+  std::fill(nearest_.begin(), nearest_.end(), -1);
+  size_t kept = 0;
+  int begin = start_[0];
+  for (size_t c = 0; c < cells; ++c) {
+    const int end = start_[c + 1];
+    const int x0 = int(c % size_t(cells_x_)) * cell_px_, y0 = int(c / size_t(cells_x_)) * cell_px_;
+    auto slot = [&](const ScanPoint& p) -> int& {
+      const int lx = pixel(p.u, width_) - x0, ly = pixel(p.v, height_) - y0;
+      assert(lx >= 0 && ly >= 0 && lx < cell_px_ && ly < cell_px_);
+      return nearest_[size_t(ly * cell_px_ + lx)];
+    };
+    for (int i = begin; i < end; ++i) {
+      int& best = slot(sorted_[size_t(i)]);
+      if (best < 0 || sorted_[size_t(i)].range < sorted_[size_t(best)].range) best = i;
+    }
+    // compact in place (a kept point only moves down), clearing the cell's z-buffer
+    start_[c] = int(kept);
+    for (int i = begin; i < end; ++i) {
+      int& best = slot(sorted_[size_t(i)]);
+      if (best != i) continue;
+      best = -1;
+      sorted_[kept++] = sorted_[size_t(i)];
+    }
+    begin = end;
+  }
+  start_[cells] = int(kept);
+  (void)sorted_.try_resize(kept);
+  return kept;
 }
 
 }  // namespace core::fusion

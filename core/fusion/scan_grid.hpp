@@ -2,7 +2,9 @@
 // The projected scan points of one epoch, bucketed into square cells of the image (CSR:
 // per-cell counts, their prefix sums, and the points copied in cell order), so that the
 // points near an image location are found by visiting a few cells instead of the whole scan.
-// All buffers are reserved once (reserve()); assign() never allocates.
+// keep_nearest() then keeps per pixel only the nearest point (occlusion) with a z-buffer of
+// one cell at a time, not of the whole image (20 MB at 5 MP).
+// All buffers are reserved once (reserve()); assign() and keep_nearest() never allocate.
 #include <cstddef>
 
 #include "core/common/bounded_vector.hpp"
@@ -21,9 +23,14 @@ class ScanGrid {
   // Start-up only: capacity for an image of up to max_width x max_height and max_points.
   void reserve(int max_width, int max_height, int cell_px, size_t max_points);
 
-  // Sorts pts[0, n) into the cells of a width x height image (counting sort). The caller
-  // has checked n and the image size against the reserved capacities.
+  // Sorts pts[0, n) into the cells of a width x height image (counting sort; a point's cell
+  // is that of its pixel, (u, v) rounded). The caller has checked n and the image size
+  // against the reserved capacities.
   void assign(const ScanPoint* pts, size_t n, int width, int height);
+  // Keeps in every cell the nearest point (smallest range, the first of equals) of each
+  // pixel, in their order; returns the points kept. Pixel of a point: (u, v) rounded,
+  // clamped to the width x height image of assign().
+  size_t keep_nearest();
 
   int cell_px() const { return cell_px_; }
   int cells_x() const { return cells_x_; }
@@ -34,18 +41,22 @@ class ScanGrid {
   const ScanPoint* cell_begin(int cx, int cy) const { return sorted_.data() + start_[cy * cells_x_ + cx]; }
   const ScanPoint* cell_end(int cx, int cy) const { return sorted_.data() + start_[cy * cells_x_ + cx + 1]; }
   size_t size() const { return sorted_.size(); }
+  const ScanPoint* points() const { return sorted_.data(); }  // size() points, in cell order
   // Number of cells holding at least one point.
   size_t occupied_cells() const { return occupied_; }
 
  private:
   int clamp_cell(double p, int cells) const;
+  static int pixel(float p, int size);  // pixel column / row of a point, clamped to the image
 
   int cell_px_ = 8;
+  int width_ = 0, height_ = 0;
   int cells_x_ = 0, cells_y_ = 0;
   size_t occupied_ = 0;
   BoundedVector<int> start_;  // prefix sums of the counts, cells + 1 entries
   BoundedVector<int> fill_;   // per-cell write position during assign()
   BoundedVector<ScanPoint> sorted_;
+  BoundedVector<int> nearest_;  // keep_nearest(): per pixel of one cell, index into sorted_ or -1
 };
 
 }  // namespace core::fusion
