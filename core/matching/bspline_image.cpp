@@ -34,14 +34,6 @@ void prefilter(float* c, int n, size_t stride, int lanes) {
     for (int l = 0; l < lanes; ++l) at(k)[l] = z * (at(k + 1)[l] - at(k)[l]);
 }
 
-inline void weights(float t, float w[4]) {
-  const float t2 = t * t, t3 = t2 * t, s = 1 - t;
-  w[0] = s * s * s / 6;
-  w[1] = (4 - 6 * t2 + 3 * t3) / 6;
-  w[2] = (1 + 3 * t + 3 * t2 - 3 * t3) / 6;
-  w[3] = t3 / 6;
-}
-
 }  // namespace
 
 void BsplineImage::reserve(int max_width, int max_height) {
@@ -69,20 +61,33 @@ Status<MatchError> BsplineImage::set(const cv::Mat& grey, WorkerPool& pool) {
     prefilter(coef_.ptr<float>(0) + b, coef_.rows, step, int(e - b));
   };
   pool.run(size_t(coef_.cols), columns);
+  data_ = coef_.ptr<float>(0);
+  step_ = step;
   return {};
 }
 
 float BsplineImage::value(double x, double y) const {
   const int ix = int(x), iy = int(y);  // floor: interior() keeps x, y >= 1
-  float wx[4], wy[4];
-  weights(float(x - ix), wx);
-  weights(float(y - iy), wy);
-  float s = 0;
-  for (int r = 0; r < 4; ++r) {
-    const float* p = coef_.ptr<float>(iy - 1 + r) + ix - 1;
-    s += wy[r] * (wx[0] * p[0] + wx[1] * p[1] + wx[2] * p[2] + wx[3] * p[3]);
+  float wx[4][kLanes], wy[4][kLanes];
+  weights(float(x - ix), wx, 0);
+  weights(float(y - iy), wy, 0);
+  return taps(ix, iy, wx, wy, 0);
+}
+
+void BsplineImage::values(int x0, int y0, float ox, float oy, float ax, float ay, const float* dx, int n,
+                          float* out) const {
+  for (int k = 0; k < n; k += kLanes) {
+    int ix[kLanes], iy[kLanes];
+    float wx[4][kLanes], wy[4][kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      const float x = ox + ax * dx[k + l], y = oy + ay * dx[k + l];
+      ix[l] = floor_int(x);
+      iy[l] = floor_int(y);
+      weights(x - float(ix[l]), wx, l);
+      weights(y - float(iy[l]), wy, l);
+    }
+    for (int l = 0; l < kLanes; ++l) out[k + l] = taps(x0 + ix[l], y0 + iy[l], wx, wy, l);
   }
-  return s;
 }
 
 }  // namespace core::matching

@@ -26,10 +26,40 @@ class BsplineImage {
   }
   // Interpolated grey value at (x, y); requires interior(x, y).
   float value(double x, double y) const;
+  // Values along a row of an affinely warped subset, as float offsets from the integer
+  // (x0, y0): out[k] = value(x0 + ox + ax dx[k], y0 + oy + ay dx[k]) for k in [0, n), n a
+  // multiple of kLanes; every location must be interior(). The sub-pixel refinement's inner
+  // loop: the weights are computed kLanes at a time (vectorised), the taps gathered; float
+  // keeps ~1e-6 px on offsets of tens of pixels.
+  static constexpr int kLanes = 4;
+  void values(int x0, int y0, float ox, float oy, float ax, float ay, const float* dx, int n, float* out) const;
 
  private:
+  // 4x4 tap sum around the integer (ix, iy) with 6x the weights of wx, wy (column l)
+  float taps(int ix, int iy, const float (&wx)[4][kLanes], const float (&wy)[4][kLanes], int l) const {
+    const float* p = data_ + (size_t(iy) - 1) * step_ + size_t(ix) - 1;
+    float s = 0;
+    for (int r = 0; r < 4; ++r, p += step_)
+      s += wy[r][l] * (wx[0][l] * p[0] + wx[1][l] * p[1] + wx[2][l] * p[2] + wx[3][l] * p[3]);
+    return s * (1.f / 36);
+  }
+  static int floor_int(float x) {  // without a libm call
+    const int i = int(x);
+    return i - (float(i) > x);
+  }
+  // 6x the cubic B-spline weights of the 4 taps at fraction t, into column l of w
+  static void weights(float t, float (&w)[4][kLanes], int l) {
+    const float t2 = t * t, t3 = t2 * t, s = 1 - t;
+    w[0][l] = s * s * s;
+    w[1][l] = 4 - 6 * t2 + 3 * t3;
+    w[2][l] = 1 + 3 * t + 3 * t2 - 3 * t3;
+    w[3][l] = t3;
+  }
+
   cv::Mat buffer_;  // reserved max_height x max_width CV_32F
   cv::Mat coef_;    // the image-sized view of buffer_
+  const float* data_ = nullptr;  // coef_'s first row and its row step in floats
+  size_t step_ = 0;
 };
 
 }  // namespace core::matching

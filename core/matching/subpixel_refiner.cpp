@@ -1,7 +1,5 @@
 #include "core/matching/subpixel_refiner.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 
 #include "core/common/strings.hpp"
@@ -26,34 +24,57 @@ cv::Vec<double, 6> from_warp(const Warp& w) {
 
 SubpixelRefiner::SubpixelRefiner(int subset_radius, int max_width, int max_height,
                                  size_t max_features, int threads)
-    : radius_(subset_radius), subsets_(max_features) {
+    : radius_(subset_radius),
+      side_(2 * subset_radius + 1),
+      stride_((side_ + kLanes - 1) / kLanes * kLanes),
+      subsets_(max_features) {
   ref_buf_.create(max_height, max_width, CV_8U);
-  gx_buf_.create(max_height, max_width, CV_32F);
-  gy_buf_.create(max_height, max_width, CV_32F);
   cur_.reserve(max_width, max_height);
-  const size_t n = size_t(2 * radius_ + 1) * size_t(2 * radius_ + 1);
-  scratch_.assign(size_t(std::max(1, threads)), std::vector<float>(n));
+  const size_t n = size_t(side_) * size_t(stride_);
+  dx_.assign(n, 0.f);
+  for (int row = 0; row < side_; ++row)
+    for (int k = 0; k < side_; ++k) dx_[size_t(row * stride_ + k)] = float(k - radius_);
+  scratch_.assign(size_t(std::max(1, threads)), Scratch{std::vector<float>(n), std::vector<float>(n),
+                                                        std::vector<float>(n), std::vector<float>(n)});
 }
 
-void SubpixelRefiner::prepare_subset(Subset& s) const {
+void SubpixelRefiner::load_subset(const Subset& s, float offset, Scratch& w) const {
+  const int r = radius_;
+  const ptrdiff_t step = ptrdiff_t(ref_.step);
+  for (int row = 0; row < side_; ++row) {
+    const uchar* p = ref_.ptr<uchar>(s.centre.y - r + row) + s.centre.x - r;
+    float* f = w.f.data() + row * stride_;
+    float* gx = w.gx.data() + row * stride_;
+    float* gy = w.gy.data() + row * stride_;
+    for (int k = 0; k < side_; ++k) {  // (I[-2] - 8 I[-1] + 8 I[+1] - I[+2]) / 12
+      f[k] = float(p[k]) - offset;
+      gx[k] = float(int(p[k - 2]) - 8 * int(p[k - 1]) + 8 * int(p[k + 1]) - int(p[k + 2])) * (1.f / 12);
+      gy[k] = float(int(p[k - 2 * step]) - 8 * int(p[k - step]) + 8 * int(p[k + step]) - int(p[k + 2 * step])) *
+              (1.f / 12);
+    }
+  }
+}
+
+void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
+  load_subset(s, 0.f, w);
   const int r = radius_;
   double sum = 0, sum2 = 0;
   cv::Matx<double, 6, 6> h = cv::Matx<double, 6, 6>::zeros();
-  for (int dy = -r; dy <= r; ++dy) {
-    const uchar* f = ref_.ptr<uchar>(s.centre.y + dy) + s.centre.x;
-    const float* fx = gx_.ptr<float>(s.centre.y + dy) + s.centre.x;
-    const float* fy = gy_.ptr<float>(s.centre.y + dy) + s.centre.x;
-    for (int dx = -r; dx <= r; ++dx) {
-      sum += f[dx];
-      sum2 += double(f[dx]) * f[dx];
-      const double j[6] = {fx[dx], fx[dx] * dx, fx[dx] * dy, fy[dx], fy[dx] * dx, fy[dx] * dy};
+  for (int row = 0; row < side_; ++row) {
+    const double dy = row - r;
+    for (int k = 0; k < side_; ++k) {
+      const size_t i = size_t(row * stride_ + k);
+      const double f = w.f[i], fx = w.gx[i], fy = w.gy[i], dx = dx_[i];
+      sum += f;
+      sum2 += f * f;
+      const double j[6] = {fx, fx * dx, fx * dy, fy, fy * dx, fy * dy};
       for (int a = 0; a < 6; ++a)
         for (int b = a; b < 6; ++b) h(a, b) += j[a] * j[b];
     }
   }
   for (int a = 0; a < 6; ++a)
     for (int b = 0; b < a; ++b) h(a, b) = h(b, a);
-  const double n = double((2 * r + 1) * (2 * r + 1));
+  const double n = double(side_) * side_;
   s.mean = float(sum / n);
   s.norm = float(std::sqrt(std::max(0.0, sum2 - sum * sum / n)));
   bool ok = false;
@@ -71,17 +92,11 @@ Status<MatchError> SubpixelRefiner::prepare_reference(const cv::Mat& grey,
   if (!subsets_.try_resize(keypoints.size()))
     return fail(MatchError::CapacityExceeded, strprintf("%zu reference features exceed the capacity %zu",
                                                         keypoints.size(), subsets_.capacity()));
-  const cv::Rect roi(0, 0, grey.cols, grey.rows);
-  ref_ = ref_buf_(roi);
-  gx_ = gx_buf_(roi);
-  gy_ = gy_buf_(roi);
+  ref_ = ref_buf_(cv::Rect(0, 0, grey.cols, grey.rows));
   try {
     grey.copyTo(ref_);
-    const cv::Matx<float, 1, 5> k(1.f / 12, -8.f / 12, 0, 8.f / 12, -1.f / 12);
-    cv::filter2D(ref_, gx_, CV_32F, k, cv::Point(-1, -1), 0, cv::BORDER_REFLECT101);
-    cv::filter2D(ref_, gy_, CV_32F, k.t(), cv::Point(-1, -1), 0, cv::BORDER_REFLECT101);
   } catch (const cv::Exception& e) {
-    return fail(MatchError::OpenCv, strprintf("reference gradients: %s", e.what()));
+    return fail(MatchError::OpenCv, strprintf("reference copy: %s", e.what()));
   }
   const int b = border();
   for (size_t i = 0; i < keypoints.size(); ++i) {
@@ -91,8 +106,8 @@ Status<MatchError> SubpixelRefiner::prepare_reference(const cv::Mat& grey,
                                                   "to the border", i, c.x, c.y, b));
     subsets_[i].centre = c;
   }
-  auto body = [&](int, size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) prepare_subset(subsets_[i]);
+  auto body = [&](int thread, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) prepare_subset(subsets_[i], scratch_[size_t(thread)]);
   };
   pool.run(subsets_.size(), body);
   return {};
@@ -105,67 +120,93 @@ Status<MatchError> SubpixelRefiner::set_current(const cv::Mat& grey, WorkerPool&
 bool SubpixelRefiner::refine(int id, double u0, double v0, int thread, Refinement& out) {
   const Subset& s = subsets_[size_t(id)];
   if (!s.valid) return false;
-  const int r = radius_;
-  const double n = double((2 * r + 1) * (2 * r + 1));
-  float* g = scratch_[size_t(thread)].data();
+  const int r = radius_, side = side_, stride = stride_;
+  const size_t total = size_t(side) * size_t(stride);
+  const double n = double(side) * side;
+  Scratch& w = scratch_[size_t(thread)];
+  load_subset(s, s.mean, w);
+  const float* f = w.f.data();
+  const float* fx = w.gx.data();
+  const float* fy = w.gy.data();
+  const float* dxs = dx_.data();
+  float* g = w.g.data();
   cv::Vec<double, 6> p(u0, 0, 0, v0, 0, 0);
   for (int it = 1; it <= kMaxIterations; ++it) {
-    const Warp w = to_warp(p);
+    const Warp wp = to_warp(p);
     // The warped subset is a parallelogram: inside the image if its corners are.
     for (int cy = -r; cy <= r; cy += 2 * r)
       for (int cx = -r; cx <= r; cx += 2 * r)
-        if (!cur_.interior(s.centre.x + w(0, 0) * cx + w(0, 1) * cy + w(0, 2),
-                           s.centre.y + w(1, 0) * cx + w(1, 1) * cy + w(1, 2)))
+        if (!cur_.interior(s.centre.x + wp(0, 0) * cx + wp(0, 1) * cy + wp(0, 2),
+                           s.centre.y + wp(1, 0) * cx + wp(1, 1) * cy + wp(1, 2)))
           return false;
-    double gsum = 0, gsum2 = 0;
-    size_t k = 0;
-    for (int dy = -r; dy <= r; ++dy) {
-      double x = s.centre.x - w(0, 0) * r + w(0, 1) * dy + w(0, 2);  // at dx = -r
-      double y = s.centre.y - w(1, 0) * r + w(1, 1) * dy + w(1, 2);
-      for (int dx = -r; dx <= r; ++dx, ++k, x += w(0, 0), y += w(1, 0)) {
-        g[k] = cur_.value(x, y);
-        gsum += g[k];
-        gsum2 += double(g[k]) * g[k];
-      }
+    // warped current subset, as float offsets from the integer centre; pads 0
+    const float ax = float(wp(0, 0)), ay = float(wp(1, 0));
+    for (int row = 0; row < side; ++row) {
+      const double dy = row - r;
+      const float ox = float(wp(0, 1) * dy + wp(0, 2)), oy = float(wp(1, 1) * dy + wp(1, 2));
+      float* gr = g + row * stride;  // the pads' dx = 0 lies inside the subset
+      cur_.values(s.centre.x, s.centre.y, ox, oy, ax, ay, dxs, stride, gr);
+      for (int k = side; k < stride; ++k) gr[k] = 0;
     }
+    float sum[kLanes] = {}, sum2[kLanes] = {};
+    for (size_t i = 0; i < total; i += kLanes)
+      for (int l = 0; l < kLanes; ++l) {
+        sum[l] += g[i + l];
+        sum2[l] += g[i + l] * g[i + l];
+      }
+    double gsum = 0, gsum2 = 0;
+    for (int l = 0; l < kLanes; ++l) gsum += sum[l], gsum2 += sum2[l];
     const double gmean = gsum / n;
     const double gnorm = std::sqrt(std::max(0.0, gsum2 - gsum * gsum / n));
     if (gnorm < 1e-3) return false;
-    const double scale = s.norm / gnorm;
+    const float gm = float(gmean), scale = float(s.norm / gnorm);
+    for (int row = 0; row < side; ++row)  // pads: centred value 0, so no residual
+      for (int k = side; k < stride; ++k) g[row * stride + k] = gm;
+    // residual e = f - scale g (both centred) and b = sum of J^T e, J = (fx, fx dx, fx dy, fy, fy dx, fy dy)
+    float cross[kLanes] = {}, ee[kLanes] = {}, bx[kLanes] = {}, bxdx[kLanes] = {}, bxdy[kLanes] = {},
+          by[kLanes] = {}, bydx[kLanes] = {}, bydy[kLanes] = {};
+    for (int row = 0; row < side; ++row) {
+      const float dy = float(row - r);
+      for (int i = row * stride; i < (row + 1) * stride; i += kLanes)
+        for (int l = 0; l < kLanes; ++l) {
+          const int k = i + l;
+          const float fc = f[k], gc = g[k] - gm, e = fc - scale * gc;
+          cross[l] += fc * gc;
+          ee[l] += e * e;
+          const float ex = fx[k] * e, ey = fy[k] * e;
+          bx[l] += ex;
+          bxdx[l] += ex * dxs[k];
+          bxdy[l] += ex * dy;
+          by[l] += ey;
+          bydx[l] += ey * dxs[k];
+          bydy[l] += ey * dy;
+        }
+    }
     cv::Vec<double, 6> b = cv::Vec<double, 6>::all(0);
-    double cross = 0, ee = 0;
-    k = 0;
-    for (int dy = -r; dy <= r; ++dy) {
-      const uchar* f = ref_.ptr<uchar>(s.centre.y + dy) + s.centre.x;
-      const float* fx = gx_.ptr<float>(s.centre.y + dy) + s.centre.x;
-      const float* fy = gy_.ptr<float>(s.centre.y + dy) + s.centre.x;
-      for (int dx = -r; dx <= r; ++dx, ++k) {
-        const double fc = double(f[dx]) - s.mean, gc = g[k] - gmean;
-        const double e = fc - scale * gc;
-        cross += fc * gc;
-        ee += e * e;
-        const double ex = fx[dx] * e, ey = fy[dx] * e;
-        b[0] += ex;
-        b[1] += ex * dx;
-        b[2] += ex * dy;
-        b[3] += ey;
-        b[4] += ey * dx;
-        b[5] += ey * dy;
-      }
+    double cross_sum = 0, ee_sum = 0;
+    for (int l = 0; l < kLanes; ++l) {
+      cross_sum += cross[l];
+      ee_sum += ee[l];
+      b[0] += bx[l];
+      b[1] += bxdx[l];
+      b[2] += bxdy[l];
+      b[3] += by[l];
+      b[4] += bydx[l];
+      b[5] += bydy[l];
     }
     const cv::Vec<double, 6> dp = -(s.h_inv * b);
-    p = from_warp(w * to_warp(dp).inv());
+    p = from_warp(wp * to_warp(dp).inv());
     const double step = std::sqrt(dp[0] * dp[0] + dp[3] * dp[3] +
                                   r * r * (dp[1] * dp[1] + dp[2] * dp[2] + dp[4] * dp[4] + dp[5] * dp[5]));
     if (step < kConvergencePx) {
-      const double var = ee / (n - 6);  // residual variance, reference grey units
+      const double var = ee_sum / (n - 6);  // residual variance, reference grey units
       out.u = p[0];
       out.v = p[3];
       out.affine[0] = float(p[1]);
       out.affine[1] = float(p[2]);
       out.affine[2] = float(p[4]);
       out.affine[3] = float(p[5]);
-      out.zncc = cross / (double(s.norm) * gnorm);
+      out.zncc = cross_sum / (double(s.norm) * gnorm);
       out.sigma_u = std::sqrt(var * s.h_inv(0, 0));
       out.sigma_v = std::sqrt(var * s.h_inv(3, 3));
       out.iterations = it;

@@ -4,12 +4,16 @@
 // is invariant to gain and offset between the epochs.
 //
 // The reference subset of a feature is centred on its keypoint rounded to the nearest
-// integer pixel, so it needs no interpolation. prepare_reference() computes the reference
-// gradients (4-point central differences) once and caches per feature the subset mean,
-// norm and the inverse Gauss-Newton Hessian; set_current() prefilters the current image for
-// cubic B-spline interpolation; refine() then iterates until the update moves the subset
+// integer pixel, so it needs no interpolation. prepare_reference() keeps a copy of the
+// reference image and caches per feature the subset mean, norm and the inverse Gauss-Newton
+// Hessian (from 4-point central differences); set_current() prefilters the current image
+// for cubic B-spline interpolation; refine() then iterates until the update moves the subset
 // by < 1e-3 px (or kMaxIterations). Affine: near the supports a loaded beam's surface
 // rotates by ~2 deg, which biases a translation-only subset.
+// The subset's gradients are recomputed per refine() into per-thread scratch (no gradient
+// images: 40 MB less at 5 MP); the per-pixel loops run in float over rows padded to a
+// multiple of kLanes, written so that the compiler vectorises them (SSE, NEON); the sums
+// are kept per lane and added in a fixed order, so results do not depend on the threads.
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -32,6 +36,7 @@ class SubpixelRefiner {
  public:
   static constexpr int kMaxIterations = 20;
   static constexpr double kConvergencePx = 1e-3;
+  static constexpr int kLanes = BsplineImage::kLanes;  // floats per vector register (SSE, NEON)
 
   SubpixelRefiner(int subset_radius, int max_width, int max_height, size_t max_features, int threads);
 
@@ -57,14 +62,20 @@ class SubpixelRefiner {
     cv::Matx<double, 6, 6> h_inv;
     bool valid = false;
   };
-  void prepare_subset(Subset& s) const;
+  // One thread's subset arrays, side_ rows of stride_ floats; the pads stay zero in f, gx, gy.
+  struct Scratch {
+    std::vector<float> f, gx, gy;  // reference grey minus an offset, its gradients
+    std::vector<float> g;          // warped current subset
+  };
+  void load_subset(const Subset& s, float offset, Scratch& w) const;
+  void prepare_subset(Subset& s, Scratch& w) const;
 
-  int radius_;
-  cv::Mat ref_, gx_, gy_;         // reference grey (CV_8U copy) and its gradients (CV_32F), reserved
-  cv::Mat ref_buf_, gx_buf_, gy_buf_;
+  int radius_, side_, stride_;
+  cv::Mat ref_, ref_buf_;         // reference grey (CV_8U copy), reserved
   BoundedVector<Subset> subsets_;
   BsplineImage cur_;
-  std::vector<std::vector<float>> scratch_;  // per thread: warped current subset
+  std::vector<float> dx_;         // per subset element: its column offset dx (pads 0)
+  std::vector<Scratch> scratch_;  // per thread
 };
 
 }  // namespace core::matching
