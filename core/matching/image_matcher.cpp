@@ -51,6 +51,9 @@ ImageMatcher::ImageMatcher(const MatcherConfig& cfg, int max_width, int max_heig
 ImageMatcher::~ImageMatcher() { delete s_; }
 
 bool ImageMatcher::has_reference() const { return s_->has_reference; }
+int ImageMatcher::reference_features() const { return s_->has_reference ? int(s_->ref_kp.size()) : 0; }
+cv::Point ImageMatcher::reference_centre(int id) const { return s_->refiner.centre(id); }
+WorkerPool& ImageMatcher::pool() { return s_->pool; }
 
 namespace {
 Status<MatchError> check_input(const cv::Mat& grey, const cv::Mat& mask, int max_w, int max_h,

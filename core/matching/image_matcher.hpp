@@ -8,6 +8,7 @@
 //   refinement of every match by inverse-compositional Gauss-Newton with an affine subset
 //   and the ZNSSD criterion (robust to illumination gain/offset).
 #include "core/matching/matching.hpp"
+#include "core/matching/worker_pool.hpp"
 
 namespace core::matching {
 
@@ -26,6 +27,12 @@ class ImageMatcher {
                            MatchStats& stats);
 
   const MatcherConfig& config() const { return cfg_; }
+  // The prepared reference features: their count and integer subset centres (the positions
+  // reported as Match::ref_u / ref_v for Match::id).
+  int reference_features() const;
+  cv::Point reference_centre(int id) const;
+  // The matcher's worker threads, for the caller's own loops between the matcher's calls.
+  WorkerPool& pool();
 
  private:
   MatcherConfig cfg_;

@@ -33,20 +33,19 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-enum class CacheState : unsigned char { Unknown, Valid, Invalid };
 constexpr size_t kMaxSensors = 32;
 
 }  // namespace
 
 struct EpochProcessor::State {
-  fusion::DepthFusion ref_fusion, cur_fusion;
+  fusion::DepthFusion fusion;
   // built at set_reference(): the motion gate in pixels depends on the reference's D
   std::optional<matching::ImageMatcher> matcher;
   cv::Mat mask;
   core::BoundedVector<matching::Match> matches;
-  // D fits of the reference features, computed on first use and kept for later epochs
-  std::vector<fusion::DepthSample> ref_samples;
-  std::vector<CacheState> ref_state;
+  // D fits of the reference features (set_reference) and of the current matches (process)
+  std::vector<fusion::DepthSample> ref_samples, cur_samples;
+  std::vector<unsigned char> ref_valid, cur_valid;
   // the reference epoch's geometry and sensors (copied at set_reference)
   geometry::Camera ref_camera;
   std::vector<io::SensorReading> ref_sensors;
@@ -56,11 +55,12 @@ struct EpochProcessor::State {
   std::vector<double> values, scratch;
 
   explicit State(const ProcessorConfig& c)
-      : ref_fusion(c.fusion, c.capacities),
-        cur_fusion(c.fusion, c.capacities),
+      : fusion(c.fusion, c.capacities),
         matches(size_t(c.matcher.max_features)),
         ref_samples(size_t(c.matcher.max_features)),
-        ref_state(size_t(c.matcher.max_features), CacheState::Unknown),
+        cur_samples(size_t(c.matcher.max_features)),
+        ref_valid(size_t(c.matcher.max_features), 0),
+        cur_valid(size_t(c.matcher.max_features), 0),
         values(size_t(c.matcher.max_features)),
         scratch(size_t(c.matcher.max_features)) {
     mask.create(c.capacities.max_height, c.capacities.max_width, CV_8U);
@@ -75,8 +75,7 @@ void EpochProcessor::reserve(EpochResult& r) const {
   r.lvdt.reserve(kMaxSensors);
 }
 
-const fusion::DepthFusion& EpochProcessor::reference_fusion() const { return s_->ref_fusion; }
-const fusion::DepthFusion& EpochProcessor::current_fusion() const { return s_->cur_fusion; }
+const fusion::DepthFusion& EpochProcessor::fusion() const { return s_->fusion; }
 
 namespace {
 
@@ -116,7 +115,7 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref) {
   if (auto st = check_input(ref, cfg_.capacities, "reference"); !st) return st;
   State& s = *s_;
   s.has_reference = false;
-  if (auto st = s.ref_fusion.build(ref.meta->camera, *ref.cloud); !st)
+  if (auto st = s.fusion.build(ref.meta->camera, *ref.cloud); !st)
     return fail(PipelineError::Fusion, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
                                                  ref.meta->scan_file.c_str(), st.message().c_str()));
   // ground sampling distance: the median D over a grid of the image times the pixel angle
@@ -125,7 +124,7 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref) {
   double ds[49];
   for (int i = 1; i <= 7; ++i)
     for (int j = 1; j <= 7; ++j)
-      if (auto smp = s.ref_fusion.sample(cam.width() * i / 8.0, cam.height() * j / 8.0)) ds[n++] = smp->d;
+      if (auto smp = s.fusion.sample(cam.width() * i / 8.0, cam.height() * j / 8.0)) ds[n++] = smp->d;
   const double cu = (cam.width() - 1) / 2.0, cv_ = (cam.height() - 1) / 2.0;
   const double pixel_angle = std::acos(std::clamp(cam.ray({cu, cv_}).dot(cam.ray({cu + 1, cv_})), -1.0, 1.0));
   if (n > 0) {
@@ -147,11 +146,21 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref) {
     s.matcher.emplace(mc, cfg_.capacities.max_width, cfg_.capacities.max_height);
   }
 
-  combine_mask(s.ref_fusion.roi(), ref.roi, s.mask);
+  combine_mask(s.fusion.roi(), ref.roi, s.mask);
   if (auto st = s.matcher->prepare_reference(*ref.grey, s.mask(cv::Rect(0, 0, cam.width(), cam.height()))); !st)
     return fail(PipelineError::Matching, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
                                                    ref.meta->image_file.c_str(), st.message().c_str()));
-  std::fill(s.ref_state.begin(), s.ref_state.end(), CacheState::Unknown);
+  // D of every reference feature, before the fusion's buffers go to the current epochs
+  const auto nref = size_t(s.matcher->reference_features());
+  auto fit = [&](int, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const cv::Point c = s.matcher->reference_centre(int(i));
+      auto smp = s.fusion.sample(c.x, c.y);
+      s.ref_valid[i] = smp.ok();
+      if (smp) s.ref_samples[i] = *smp;
+    }
+  };
+  s.matcher->pool().run(nref, fit);
   s.ref_camera = ref.meta->camera;
   s.ref_sensors = ref.meta->sensors;
   s.has_reference = true;
@@ -182,14 +191,14 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
   out.gsd_mm = s.gsd_mm;
   const char* eid = cur.meta->epoch.c_str();
 
-  if (auto st = s.cur_fusion.build(cur.meta->camera, *cur.cloud); !st)
+  if (auto st = s.fusion.build(cur.meta->camera, *cur.cloud); !st)
     return fail(PipelineError::Fusion, strprintf("current epoch %s (%s): %s", eid, cur.meta->scan_file.c_str(),
                                                  st.message().c_str()));
   out.times.fusion_s = seconds_since(t_start);
 
   const auto t_match = Clock::now();
   const auto& cam = cur.meta->camera;
-  combine_mask(s.cur_fusion.roi(), cur.roi, s.mask);
+  combine_mask(s.fusion.roi(), cur.roi, s.mask);
   if (auto st = s.matcher->match(*cur.grey, s.mask(cv::Rect(0, 0, cam.width(), cam.height())), s.matches,
                                 out.match_stats);
       !st)
@@ -200,33 +209,36 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
   const auto t_disp = Clock::now();
   const geometry::Vec3& c_ref = s.ref_camera.center();
   const geometry::Vec3& c_cur = cam.center();
-  for (const matching::Match& m : s.matches) {
+  // D of the matches in the current epoch, split over the matcher's threads
+  auto fit = [&](int, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i) {
+      const matching::Match& m = s.matches[i];
+      s.cur_valid[i] = 0;
+      if (!s.ref_valid[size_t(m.id)]) continue;
+      auto smp = s.fusion.sample(m.cur_u, m.cur_v);
+      s.cur_valid[i] = smp.ok();
+      if (smp) s.cur_samples[i] = *smp;
+    }
+  };
+  s.matcher->pool().run(s.matches.size(), fit);
+  for (size_t i = 0; i < s.matches.size(); ++i) {
+    const matching::Match& m = s.matches[i];
     const size_t id = size_t(m.id);
-    if (id >= s.ref_state.size()) continue;  // cannot happen: ids are reference feature indices
-    if (s.ref_state[id] == CacheState::Unknown) {
-      auto smp = s.ref_fusion.sample(m.ref_u, m.ref_v);
-      s.ref_state[id] = smp ? CacheState::Valid : CacheState::Invalid;
-      if (smp) s.ref_samples[id] = *smp;
-    }
-    if (s.ref_state[id] != CacheState::Valid) {
+    if (!s.cur_valid[i]) {
       ++out.depth_rejected;
       continue;
     }
-    auto cur_smp = s.cur_fusion.sample(m.cur_u, m.cur_v);
-    if (!cur_smp) {
-      ++out.depth_rejected;
-      continue;
-    }
+    const fusion::DepthSample& cur_smp = s.cur_samples[i];
     // A D change beyond the gap that separates two surfaces is not motion: the feature's
     // neighbourhood was fitted on different surfaces in the two epochs (at a depth edge the
     // moving element covers or uncovers the background). Its 3D points would be meters
     // apart along the rays.
-    if (std::abs(cur_smp->d - s.ref_samples[id].d) > cfg_.fusion.edge_gap_m) {
+    if (std::abs(cur_smp.d - s.ref_samples[id].d) > cfg_.fusion.edge_gap_m) {
       ++out.depth_rejected;
       continue;
     }
     const auto ref_pt = displacement::surface_point(s.ref_camera, s.ref_samples[id], m.ref_u, m.ref_v, 0, 0);
-    const auto cur_pt = displacement::surface_point(cam, *cur_smp, m.cur_u, m.cur_v, m.sigma_u, m.sigma_v);
+    const auto cur_pt = displacement::surface_point(cam, cur_smp, m.cur_u, m.cur_v, m.sigma_u, m.sigma_v);
     auto p = displacement::make_displacement(c_ref, ref_pt, c_cur, cur_pt, cfg_.alpha);
     p.id = m.id;
     p.ref_u = m.ref_u;
@@ -235,7 +247,7 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
     p.cur_v = m.cur_v;
     p.zncc = m.zncc;
     p.ref_support = s.ref_samples[id].support;
-    p.cur_support = cur_smp->support;
+    p.cur_support = cur_smp.support;
     out.significant += p.test.significant;
     if (!out.points.try_push(p)) break;  // capacity = max_features >= matches: cannot happen
   }

@@ -2,7 +2,9 @@
 // EpochProcessor: the RGB+D method end to end, for one reference and many current epochs.
 //
 //   set_reference(): fuse the reference scan (D channel), detect and describe the reference
-//   features once (their subsets' gradients too), and keep them for every later epoch.
+//   features once (their subsets' Hessians too), fit D at every reference feature, and keep
+//   these for every later epoch; the reference scan itself is not kept (one fusion's buffers
+//   serve the reference, then each current epoch).
 //   process(): fuse the current scan, match against the reference features (motion gate,
 //   local consistency, sub-pixel refinement), D of each match in both epochs from robust
 //   local plane fits, 3D points, displacements, covariances, significance, summary
@@ -56,8 +58,8 @@ class EpochProcessor {
   // Start-up: reserves a result's buffers to the capacities.
   void reserve(EpochResult& r) const;
 
-  const fusion::DepthFusion& reference_fusion() const;
-  const fusion::DepthFusion& current_fusion() const;
+  // The last fused scan: the current epoch's after process(), the reference's before.
+  const fusion::DepthFusion& fusion() const;
   const ProcessorConfig& config() const { return cfg_; }
 
  private:
