@@ -13,9 +13,7 @@ namespace {
 
 constexpr int kOversample = 3;  // raw detections per kept feature
 // Tiles overlap their bucket by this margin: every point of a bucket lies at least ORB's
-// edge threshold (31 px at level 0) inside the tile. Coarser levels need up to 31 * 1.2^3 px
-// and miss the outer ~22 px of a bucket; a margin of 56 px would cover them at 1.5x the
-// detection time of 32 px on a 5 MP image.
+// edge threshold (31 px, one pyramid level) inside the tile.
 constexpr int kTileMargin = 32;
 
 // ORB and SIFT keep a fixed number of the strongest responses: run over the whole image,
@@ -26,10 +24,13 @@ bool capped(Detector d) { return d == Detector::Orb || d == Detector::Sift; }
 cv::Ptr<cv::Feature2D> make_detector(const MatcherConfig& cfg, int raw) {
   switch (cfg.detector) {
     case Detector::Orb:
-      // Few pyramid levels: epochs of a monitored structure differ little in scale, and a
-      // keypoint of a coarse level is only located to its level's pixel size. A low FAST
-      // threshold finds features in low-contrast regions too.
-      return cv::ORB::create(raw, 1.2f, 4, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 5);
+      // One pyramid level: epochs of a monitored structure differ little in scale, a keypoint
+      // of a coarse level is only located to its level's pixel size, and the coarse levels
+      // cost detection time, pyramid memory and allocations (the 5 MP beam, 4 levels -> 1:
+      // 3820 / 3679 / 3572 -> 4094 / 4002 / 4001 features on the beam, the same dh sd,
+      // smaller maxima; 1.29 -> 0.77 CPU s per epoch). A low FAST threshold finds features
+      // in low-contrast regions too.
+      return cv::ORB::create(raw, 1.2f, 1, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 5);
     case Detector::Akaze:
       return cv::AKAZE::create(cv::AKAZE::DESCRIPTOR_MLDB, 0, 3, 0.0003f, 4, 4);
     case Detector::Brisk: return cv::BRISK::create(15, 3);
