@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -57,6 +58,14 @@ double current_rss_mb() {
   return resident * 4096.0 / (1024.0 * 1024.0);
 }
 
+// CPU seconds of the whole process (all threads): with one thread a figure that a machine
+// loaded by other jobs inflates far less than the wall time.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + ts.tv_nsec * 1e-9;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
@@ -98,7 +107,7 @@ int main(int argc, char** argv) {
   const core::pipeline::EpochInput ref{&g_ref.meta, &g_ref.grey, &g_ref.cloud, nullptr};
   const core::pipeline::EpochInput cur{&g_cur.meta, &g_cur.grey, &g_cur.cloud, nullptr};
 
-  std::vector<double> t_ref, t_fusion, t_match, t_disp, t_epoch;
+  std::vector<double> t_ref, t_fusion, t_match, t_disp, t_epoch, cpu_ref, cpu_epoch;
   core::pipeline::EpochResult result;
   {
     core::pipeline::EpochProcessor proc(g_cfg);
@@ -106,17 +115,21 @@ int main(int argc, char** argv) {
     const double rss_constructed = current_rss_mb();
     for (int i = 0; i < epochs; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_seconds();
       if (auto s = proc.set_reference(ref); !s) return std::fprintf(stderr, "epoch_bench: %s\n", s.message().c_str()), 1;
       t_ref.push_back(seconds_since(t0));
+      cpu_ref.push_back(cpu_seconds() - c0);
     }
     const double rss_reference = current_rss_mb();
     for (int i = 0; i < epochs + 1; ++i) {
+      const double c0 = cpu_seconds();
       if (auto s = proc.process(cur, result); !s) return std::fprintf(stderr, "epoch_bench: %s\n", s.message().c_str()), 1;
       if (i == 0) continue;  // warm-up
       t_fusion.push_back(result.times.fusion_s);
       t_match.push_back(result.times.matching_s);
       t_disp.push_back(result.times.displacement_s);
       t_epoch.push_back(result.times.total_s);
+      cpu_epoch.push_back(cpu_seconds() - c0);
     }
     const double rss_peak = peak_rss_mb(), rss_epochs = current_rss_mb();
     // one epoch after warm-up, allocations counted
@@ -139,6 +152,8 @@ int main(int argc, char** argv) {
     std::printf("  displacement (D fits, 3D, stats)        %.3f\n", median(t_disp));
     std::printf("  per epoch, reference cached             %.3f\n", median(t_epoch));
     std::printf("  total, reference + epoch (as process)   %.3f\n", median(t_ref) + median(t_epoch));
+    std::printf("  CPU seconds (all threads): reference %.3f, per epoch cached %.3f\n", median(cpu_ref),
+                median(cpu_epoch));
     std::printf("  peak RSS %.1f MB; resident after loading both epochs %.1f MB, after reserving %.1f MB,\n"
                 "    after the reference %.1f MB, after the epochs %.1f MB\n",
                 rss_peak, rss_loaded, rss_constructed, rss_reference, rss_epochs);
