@@ -54,10 +54,10 @@ struct JobXmlParser::Impl final : XmlHandler {
   }
 
   template <class V>
-  void begin(std::vector<V>& list, std::span<const XmlAttribute> attrs, Rec kind, std::string_view name) {
+  bool begin(std::vector<V>& list, std::span<const XmlAttribute> attrs, Rec kind, std::string_view name) {
     if (list.size() >= JobXml::kMaxRecords) {
       set_error(IoError::CapacityExceeded, "more than " + std::to_string(JobXml::kMaxRecords) + " " + std::string(name) + "s");
-      return;
+      return false;
     }
     V& v = list.emplace_back();
     for (const auto& a : attrs) {
@@ -69,18 +69,22 @@ struct JobXmlParser::Impl final : XmlHandler {
     rec_name = name;
     rec_id = v.id;
     rec_depth = depth;
+    return true;
   }
 
-  void start_element(std::string_view name, std::span<const XmlAttribute> attrs) override {
+  bool start_element(std::string_view name, std::span<const XmlAttribute> attrs) override {
     ++depth;
     value.clear();
     if (depth == 1) {
-      if (name != "JOBFile") set_error(IoError::Unsupported, "root element <" + std::string(name) + "> is not <JOBFile>");
+      if (name != "JOBFile") {
+        set_error(IoError::Unsupported, "root element <" + std::string(name) + "> is not <JOBFile>");
+        return false;
+      }
       for (const auto& a : attrs) {
         if (a.name == "jobName") job.job_name = a.value;
         if (a.name == "version") job.version = a.value;
       }
-      return;
+      return true;
     }
     if (rec == Rec::None) {
       switch (record_kind(name)) {
@@ -90,7 +94,7 @@ struct JobXmlParser::Impl final : XmlHandler {
         case Rec::Camera: return begin(job.cameras, attrs, Rec::Camera, name);
         case Rec::Image: return begin(job.images, attrs, Rec::Image, name);
         case Rec::Scan: return begin(job.scans, attrs, Rec::Scan, name);
-        case Rec::None: return;
+        case Rec::None: return true;
       }
     }
     if (depth == rec_depth + 1) {
@@ -99,18 +103,20 @@ struct JobXmlParser::Impl final : XmlHandler {
     } else if (depth == rec_depth + 2) {
       sub.assign(name.substr(0, 63));
     }
+    return true;
   }
 
-  void text(std::string_view chars) override {
-    if (rec == Rec::None) return;
+  bool text(std::string_view chars) override {
+    if (rec == Rec::None) return true;
     if (value.size() + chars.size() > kMaxValue) {
       set_error(IoError::BadValue, rec_name + " " + rec_id + ": <" + child + "> longer than " + std::to_string(kMaxValue) + " bytes");
-      return;
+      return false;
     }
     value.append(chars);
+    return true;
   }
 
-  void end_element(std::string_view) override {
+  bool end_element(std::string_view) override {
     if (rec != Rec::None) {
       if (depth == rec_depth) rec = Rec::None;
       else if (depth == rec_depth + 1 && sub.empty()) field(child, "", trim(value));
@@ -118,6 +124,7 @@ struct JobXmlParser::Impl final : XmlHandler {
     }
     --depth;
     value.clear();
+    return !error;
   }
 
   // Numbers: empty = a null value (the default stays); otherwise it must parse.
@@ -217,10 +224,9 @@ JobXmlParser::JobXmlParser(std::string source) : impl_(std::make_unique<Impl>(st
 JobXmlParser::~JobXmlParser() = default;
 
 IoStatus JobXmlParser::feed(std::string_view bytes) {
-  if (impl_->error) return *impl_->error;
-  if (auto st = impl_->reader.feed(bytes); !st) return st;
-  if (impl_->error) return *impl_->error;
-  return {};
+  auto st = impl_->reader.feed(bytes);
+  if (impl_->error) return *impl_->error;  // the handler's error stopped the reader
+  return st;
 }
 
 IoResult<JobXml> JobXmlParser::finish() {

@@ -110,13 +110,16 @@ IoStatus XmlReader::text_byte(char c) {
     return {};
   }
   text_.push_back(c);
-  if (text_.size() >= lim_.max_text) flush_text();
+  if (text_.size() >= lim_.max_text) return flush_text();
   return {};
 }
 
-void XmlReader::flush_text() {
-  if (!text_.empty()) h_.text(text_);
+IoStatus XmlReader::handler_stopped() { return fail("stopped by the handler"); }
+
+IoStatus XmlReader::flush_text() {
+  const bool go_on = text_.empty() || h_.text(text_);
   text_.clear();
+  return go_on ? IoStatus() : handler_stopped();
 }
 
 IoStatus XmlReader::emit_start() {
@@ -132,18 +135,17 @@ IoStatus XmlReader::emit_start() {
   }
   open_[depth_++] = name_;
   root_seen_ = true;
-  h_.start_element(name_, attrs_);
   state_ = State::Text;
-  return {};
+  return h_.start_element(name_, attrs_) ? IoStatus() : handler_stopped();
 }
 
 IoStatus XmlReader::emit_end() {
   if (depth_ == 0) return fail("end tag </" + name_ + "> without a start tag");
   if (name_ != open_[depth_ - 1]) return fail("end tag </" + name_ + "> does not close <" + open_[depth_ - 1] + ">");
-  h_.end_element(name_);
+  const bool go_on = h_.end_element(name_);
   --depth_;
   state_ = State::Text;
-  return {};
+  return go_on ? IoStatus() : handler_stopped();
 }
 
 IoStatus XmlReader::resolve_reference() {
@@ -180,8 +182,8 @@ IoStatus XmlReader::step(char c) {
   switch (state_) {
     case State::Text:
       if (c == '<') {
-        flush_text();
         state_ = State::TagOpen;
+        return flush_text();
       } else if (c == '&') {
         if (depth_ == 0) return fail("reference outside the root element");
         ref_.clear();

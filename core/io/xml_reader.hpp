@@ -25,13 +25,15 @@ struct XmlAttribute {
   std::string_view name, value;  // value with references replaced
 };
 
+// Each call returns false to stop the reader (the handler found an error of its own): the
+// reader then fails at once, so what the handler saw does not depend on the chunking.
 class XmlHandler {
  public:
   virtual ~XmlHandler() = default;
-  virtual void start_element(std::string_view name, std::span<const XmlAttribute> attributes) = 0;
-  virtual void end_element(std::string_view name) = 0;
+  virtual bool start_element(std::string_view name, std::span<const XmlAttribute> attributes) = 0;
+  virtual bool end_element(std::string_view name) = 0;
   // Character data of the innermost open element; a long run may come in several pieces.
-  virtual void text(std::string_view chars) = 0;
+  virtual bool text(std::string_view chars) = 0;
 };
 
 struct XmlLimits {
@@ -61,8 +63,9 @@ class XmlReader {
   };
   IoStatus step(char c);
   IoStatus fail(const std::string& what);
+  IoStatus handler_stopped();
   IoStatus text_byte(char c);
-  void flush_text();
+  IoStatus flush_text();
   IoStatus emit_start();
   IoStatus emit_end();
   IoStatus resolve_reference();

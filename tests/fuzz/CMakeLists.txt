@@ -16,6 +16,7 @@ function(rgbdmon_fuzz name)
 endfunction()
 
 rgbdmon_fuzz(fuzz_epoch_json SOURCE fuzz_epoch_json.cpp LIBS core_io)
+rgbdmon_fuzz(fuzz_jobxml SOURCE fuzz_jobxml.cpp LIBS core_io)
 foreach(fmt ply pts ptx xyz)
   rgbdmon_fuzz(fuzz_${fmt} SOURCE fuzz_cloud.cpp LIBS core_io DEFINES FUZZ_CLOUD_READER=read_${fmt})
 endforeach()

@@ -159,3 +159,23 @@ angle = """{"format": "rgbd-epoch/1", "epoch": "e2", "time": "t",
 """
 seeds("epoch_json", [pinhole, angle, '{"a": [1, -2.5e-3, true, false, null, "\\u00e9\\ud83d\\ude00"]}',
                      "[" * 40 + "]" * 40, '{"format": "rgbd-epoch/2"}', '"\xff"'])
+
+# --- JobXML (hand-made, in the shape of schema 5.x; not the fixture job) ---
+jobxml = """<?xml version="1.0" encoding="UTF-8"?>
+<JOBFile jobName="J" version="5.3"><FieldBook>
+<PointRecord ID="1" TimeStamp="t"><Name>S</Name><Deleted>false</Deleted>
+<Grid><North>2.5</North><East>1.5</East><Elevation>0.5</Elevation></Grid></PointRecord>
+<StationRecord ID="2" TimeStamp="t"><StationName>S</StationName><TheodoliteHeight>1.5</TheodoliteHeight></StationRecord>
+<BackBearingRecord ID="3" TimeStamp="t"><StationRecordID>2</StationRecordID><OrientationCorrection>1</OrientationCorrection></BackBearingRecord>
+<CameraRecord ID="4" TimeStamp="t"><X0>0</X0><Y0>0</Y0><CK>40</CK><S0>0.05</S0><C0>0</C0><Z0>-90</Z0>
+<PixelSizeX>0.004</PixelSizeX><PixelSizeY>0.004</PixelSizeY><PixelCountX>64</PixelCountX><PixelCountY>48</PixelCountY></CameraRecord>
+<ImageRecord ID="5" TimeStamp="t"><StationID>2</StationID><BackBearingID>3</BackBearingID><CameraID>4</CameraID>
+<FileName>F\\image.png</FileName><HorizontalAngle>0</HorizontalAngle><VerticalAngle>90</VerticalAngle><Width>64</Width><Height>48</Height></ImageRecord>
+<ScanningRecord ID="6" TimeStamp="t"><StationID>2</StationID><Type>ScanRectangle</Type><FileName>scan.pts</FileName>
+<NumberOfPoints>3</NumberOfPoints></ScanningRecord>
+</FieldBook></JOBFile>
+"""
+xml_features = """\ufeff<?xml version="1.0"?><!DOCTYPE JOBFile [<!ENTITY e "x">]><!-- c -->
+<JOBFile a='1' b="&amp;&#x41;&#66;"><![CDATA[ <x> ]]]]><FieldBook><PointRecord ID="p"><Name>&lt;n&gt;</Name></PointRecord></FieldBook></JOBFile>"""
+seeds("jobxml", [jobxml, xml_features, "<JOBFile/>", "<a><b></a>", "<JOBFile>" + "<x>" * 70,
+                 "<JOBFile><FieldBook><CameraRecord ID='c'><CK>1e999</CK></CameraRecord></FieldBook></JOBFile>"])

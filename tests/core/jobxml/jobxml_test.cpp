@@ -21,13 +21,20 @@ using core::io::IoError;
 // Records the events as one line of text: <a k=v>text</a>
 struct Recorder final : core::io::XmlHandler {
   std::string out;
-  void start_element(std::string_view name, std::span<const core::io::XmlAttribute> attrs) override {
+  bool start_element(std::string_view name, std::span<const core::io::XmlAttribute> attrs) override {
     out += "<" + std::string(name);
     for (const auto& a : attrs) out += " " + std::string(a.name) + "=" + std::string(a.value);
     out += ">";
+    return true;
   }
-  void end_element(std::string_view name) override { out += "</" + std::string(name) + ">"; }
-  void text(std::string_view chars) override { out += chars; }
+  bool end_element(std::string_view name) override {
+    out += "</" + std::string(name) + ">";
+    return true;
+  }
+  bool text(std::string_view chars) override {
+    out += chars;
+    return true;
+  }
 };
 
 core::io::IoStatus parse(const std::string& doc, Recorder& rec, size_t chunk = 0) {
@@ -149,12 +156,13 @@ TEST(JobXml, SchemaDeclaresTheRecordsTheMappingReads) {
   // The schema is itself XML: the reader must take all of it (255 kB, deep nesting).
   struct Names final : core::io::XmlHandler {
     std::vector<std::string> elements;
-    void start_element(std::string_view, std::span<const core::io::XmlAttribute> attrs) override {
+    bool start_element(std::string_view, std::span<const core::io::XmlAttribute> attrs) override {
       for (const auto& a : attrs)
         if (a.name == "name") elements.emplace_back(a.value);
+      return true;
     }
-    void end_element(std::string_view) override {}
-    void text(std::string_view) override {}
+    bool end_element(std::string_view) override { return true; }
+    bool text(std::string_view) override { return true; }
   } names;
   std::ifstream in(file, std::ios::binary);
   const std::string all((std::istreambuf_iterator<char>(in)), {});
