@@ -116,8 +116,8 @@ int32_t SimGeoComDevice::execute(const GeoComFrame& req) {
   }
 }
 
-void SimGeoComDevice::add_values(const GeoComFrame& req) {
-  switch (req.rpc) {
+void SimGeoComDevice::add_values(uint16_t rpc) {
+  switch (rpc) {
     case 5008: reply_.add_int(2026).add_byte(12).add_byte(13).add_byte(4).add_byte(5).add_byte(6); break;
     case 2107: reply_.add_double(scene_.hz).add_double(scene_.v); break;
     case 2003:
@@ -151,9 +151,12 @@ void SimGeoComDevice::answer(const GeoComFrame& req) {
     reply_.begin_reply(0, reply_trid, crc, static_cast<int32_t>(GeoComRc::TmcBusy));
   } else if (fault == GeoComFault::ComTimedOut) {
     reply_.begin_reply(0, reply_trid, crc, static_cast<int32_t>(GeoComRc::ComTimedOut));
+  } else if (fault == GeoComFault::WrongRpc) {
+    reply_.begin_reply(0, reply_trid, crc, static_cast<int32_t>(GeoComRc::Ok));
+    add_values(req.rpc == 5008 ? 2107 : 5008);
   } else {
     reply_.begin_reply(0, reply_trid, crc, execute(req));
-    add_values(req);
+    add_values(req.rpc);
   }
   const auto late = late_by_;
   lock.unlock();

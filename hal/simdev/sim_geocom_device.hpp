@@ -15,7 +15,9 @@
 // Hz clockwise from North, V zenith angle; the tilt axis is at station H + hi.
 // Replies echo the request's transaction id, and carry a CRC when the request had one.
 // Faults for tests, each for the next `count` replies: silence, garbage, late (by
-// late_by), a different transaction id, a corrupted CRC, TMC_BUSY, GRC_COM_TIMEDOUT.
+// late_by), a different transaction id, a corrupted CRC, TMC_BUSY, GRC_COM_TIMEDOUT, the
+// reply to another RPC (the request's transaction id, rc OK, the values of CSV_GetDateTime,
+// or of TMC_GetAngle5 when the request was CSV_GetDateTime; the request is not executed).
 #include <array>
 #include <vector>
 
@@ -35,7 +37,7 @@ struct SimGeoComScene {
   std::vector<std::array<double, 3>> targets;  // world E, N, H
 };
 
-enum class GeoComFault { None, Silent, Garbage, Late, WrongTrid, BadCrc, Busy, ComTimedOut };
+enum class GeoComFault { None, Silent, Garbage, Late, WrongTrid, BadCrc, Busy, ComTimedOut, WrongRpc };
 
 class SimGeoComDevice final : public SimSerialDevice {
  public:
@@ -53,9 +55,9 @@ class SimGeoComDevice final : public SimSerialDevice {
  private:
   void answer(const core::protocol::GeoComFrame& req);
   // Under state_mu_: applies a request to the scene and returns its rc; then add_values()
-  // appends the reply's values after the rc.
+  // appends the reply's values of that RPC after the rc.
   int32_t execute(const core::protocol::GeoComFrame& req);
-  void add_values(const core::protocol::GeoComFrame& req);
+  void add_values(uint16_t rpc);
   double measured_distance() const;  // 0 = none
 
   core::protocol::GeoComParser parser_{core::protocol::GeoComKind::Request};

@@ -1,6 +1,9 @@
 #include "hal/simdev/sim_lvdt.hpp"
 
+#include <algorithm>
+#include <array>
 #include <string_view>
+#include <thread>
 
 namespace hal::simdev {
 
@@ -38,6 +41,13 @@ void SimModbusLvdt::set_exception(uint8_t code, int count) {
   exception_count_ = count;
 }
 
+void SimModbusLvdt::set_fault(ModbusFault f, int count, std::chrono::milliseconds late_by) {
+  std::lock_guard lock(mu_);
+  fault_ = f;
+  fault_count_ = count;
+  late_by_ = late_by;
+}
+
 void SimModbusLvdt::on_byte(uint8_t b) {
   const FeedState st = parser_.feed(b);
   if (st == FeedState::NeedMore || state_.silent()) return;
@@ -46,6 +56,8 @@ void SimModbusLvdt::on_byte(uint8_t b) {
       send(ModbusFrame::exception(config_.slave, parser_.function(), 0x01).bytes());  // illegal function
     return;  // bad CRC: a real slave stays silent
   }
+  ModbusFault fault = ModbusFault::None;
+  std::chrono::milliseconds late_by{0};
   {
     std::lock_guard lock(mu_);
     if (exception_count_ > 0) {
@@ -53,7 +65,16 @@ void SimModbusLvdt::on_byte(uint8_t b) {
       send(ModbusFrame::exception(config_.slave, parser_.function(), exception_).bytes());
       return;
     }
+    if (fault_count_ > 0) {
+      --fault_count_;
+      fault = fault_;
+      late_by = late_by_;
+    }
   }
+  if (fault == ModbusFault::Late) std::this_thread::sleep_for(late_by);
+  const uint8_t slave = fault == ModbusFault::WrongSlave ? uint8_t(config_.slave + 1) : config_.slave;
+  const uint8_t function = fault != ModbusFault::WrongFunction ? parser_.function()
+                           : parser_.function() == kModbusReadHolding ? kModbusReadInput : kModbusReadHolding;
   const LvdtReading r = state_.get();
   const float value = r.status == LvdtStatus::Ok ? static_cast<float>(r.value_mm) : 0.0f;
   const auto f = modbus_float_registers(value, config_.order);
@@ -64,9 +85,17 @@ void SimModbusLvdt::on_byte(uint8_t b) {
     send(ModbusFrame::exception(config_.slave, parser_.function(), 0x02).bytes());  // illegal address
     return;
   }
-  send(ModbusFrame::read_response(config_.slave, parser_.function(),
-                                  std::span<const uint16_t>(map.data() + (first - config_.address), count))
-           .bytes());
+  const auto reply = ModbusFrame::read_response(slave, function,
+                                                std::span<const uint16_t>(map.data() + (first - config_.address), count));
+  if (fault != ModbusFault::Corrupted) {
+    send(reply.bytes());
+    return;
+  }
+  std::array<uint8_t, ModbusFrame::kCapacity> bytes{};
+  const auto frame = reply.bytes();
+  std::copy(frame.begin(), frame.end(), bytes.begin());
+  bytes[3] ^= 0x10;  // line noise flips a bit of the first data byte: the CRC no longer matches
+  send(std::span<const uint8_t>(bytes.data(), frame.size()));
 }
 
 SimAsciiLvdt::SimAsciiLvdt(std::string link_path, SimLvdtConfig config)

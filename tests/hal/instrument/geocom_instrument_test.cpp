@@ -164,6 +164,24 @@ TEST_F(GeoComTest, ReplyToAnotherTransactionIsRejected) {
   EXPECT_TRUE(inst().angles().ok());
 }
 
+// A reply with the right transaction id but another RPC's values (an instrument that lost
+// track of its requests): a Protocol error naming the RPC, never the other reply's numbers.
+TEST_F(GeoComTest, ReplyToAnotherRpcIsAProtocolError) {
+  dev_->set_fault(GeoComFault::WrongRpc, 1);  // TMC_GetStation answered with the date/time
+  auto st = inst().station();
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.code(), InstrumentError::Protocol) << st.message();
+  EXPECT_NE(st.message().find("RPC 2009"), std::string::npos) << st.message();
+  dev_->set_fault(GeoComFault::WrongRpc, 1);  // CSV_GetDateTime answered with the angles
+  auto t = inst().ping();
+  ASSERT_FALSE(t.ok());
+  EXPECT_EQ(t.code(), InstrumentError::Protocol) << t.message();
+  EXPECT_NE(t.message().find("RPC 5008"), std::string::npos) << t.message();
+  auto ok = inst().station();
+  ASSERT_TRUE(ok.ok()) << ok.message();
+  EXPECT_DOUBLE_EQ(ok->instrument_height, 1.5);
+}
+
 TEST_F(GeoComTest, LateReplyIsDroppedAndTheRetryAnswered) {
   dev_->set_fault(GeoComFault::Late, 1, 220ms);  // later than the 150 ms reply timeout
   auto a = inst().angles();

@@ -127,6 +127,61 @@ TEST(ModbusLvdt, IllegalAddressIsAnException) {
   EXPECT_NE(r.message().find("exception 2"), std::string::npos) << r.message();
 }
 
+// Line faults (docs/robustness.md, "Device faults"): each read fails with a named error and
+// the next read, with the fault gone, is a clean number again.
+TEST(ModbusLvdt, LineFaultsAreNamedErrorsAndTheNextReadIsClean) {
+  Rig rig;
+  hal::simdev::SimModbusLvdt dev(rig.dir.file("ttyLVDT"), {.slave = 7});
+  ASSERT_TRUE(dev.start().ok());
+  rig.open(dev.path());
+  hal::sensor::ModbusLvdt lvdt(*rig.port, rig.clock, modbus_config(WordOrder::HighFirst, 0, 3));
+  dev.state().set(1.25);
+  using hal::simdev::ModbusFault;
+  const struct {
+    ModbusFault fault;
+    SensorError code;
+    const char* says;
+  } cases[] = {
+      {ModbusFault::Corrupted, SensorError::Protocol, "CRC"},
+      {ModbusFault::WrongSlave, SensorError::Protocol, "from slave 8, expected slave 7"},
+      {ModbusFault::WrongFunction, SensorError::Protocol, "function 0x04, expected 0x03"},
+  };
+  for (const auto& c : cases) {
+    dev.set_fault(c.fault, 1);
+    auto bad = lvdt.read();
+    ASSERT_FALSE(bad.ok()) << c.says;
+    EXPECT_EQ(bad.code(), c.code) << bad.message();
+    EXPECT_NE(bad.message().find(c.says), std::string::npos) << bad.message();
+    EXPECT_NE(bad.message().find(dev.path()), std::string::npos) << bad.message();
+    auto good = lvdt.read();
+    ASSERT_TRUE(good.ok()) << c.says << ": " << good.message();
+    EXPECT_DOUBLE_EQ(good->mm, 1.25);
+  }
+
+  // Late beyond both attempts (2 x 150 ms): a timeout; the late frames are flushed before
+  // the next request, which reads the current value.
+  dev.set_fault(ModbusFault::Late, 1, 400ms);
+  auto late = lvdt.read();
+  ASSERT_FALSE(late.ok());
+  EXPECT_EQ(late.code(), SensorError::Timeout) << late.message();
+  std::this_thread::sleep_for(300ms);
+  dev.state().set(2.5);
+  auto after = lvdt.read();
+  ASSERT_TRUE(after.ok()) << after.message();
+  EXPECT_DOUBLE_EQ(after->mm, 2.5);
+
+  // Unplugged: a disconnection naming the device; plugged in again: read as before.
+  dev.power_off();
+  auto gone = lvdt.read();
+  ASSERT_FALSE(gone.ok());
+  EXPECT_TRUE(gone.code() == SensorError::Disconnected || gone.code() == SensorError::Timeout) << gone.message();
+  EXPECT_NE(gone.message().find(dev.path()), std::string::npos) << gone.message();
+  ASSERT_TRUE(dev.power_on().ok());
+  auto back = lvdt.read();
+  ASSERT_TRUE(back.ok()) << back.message();
+  EXPECT_DOUBLE_EQ(back->mm, 2.5);
+}
+
 TEST(AsciiLvdt, ReadingsAndStates) {
   Rig rig;
   hal::simdev::SimAsciiLvdt dev(rig.dir.file("ttyASCII"), {.channel = 2});
