@@ -114,17 +114,18 @@ core::Status<DeviceError> LibSerialPort::ensure_open(clock::TimePoint deadline) 
   if (!want_open_) return fail(DeviceError::Closed, strprintf("%s: port is not open", config_.path.c_str()));
   core::Status<DeviceError> last = fail(DeviceError::Disconnected, strprintf("%s: disconnected", config_.path.c_str()));
   for (;;) {
+    // Every call tries at least once, at the latest at its deadline, however long the
+    // backoff has grown: a device that came back is found by the first call after it did.
+    const auto at = std::min(next_attempt_, deadline);
+    if (clock_.now() < at) clock_.sleep_for(at - clock_.now());
     const auto now = clock_.now();
-    if (now >= next_attempt_) {
-      last = open();
-      if (last.ok()) return last;
-      const clock::Duration lo = config_.reopen_backoff_min, hi = config_.reopen_backoff_max;
-      backoff_ = std::clamp<clock::Duration>(backoff_ * 2, lo, hi);
-      next_attempt_ = now + backoff_;
-      want_open_ = true;
-    }
+    last = open();
+    if (last.ok()) return last;
+    const clock::Duration lo = config_.reopen_backoff_min, hi = config_.reopen_backoff_max;
+    backoff_ = std::clamp<clock::Duration>(backoff_ * 2, lo, hi);
+    next_attempt_ = now + backoff_;
+    want_open_ = true;
     if (next_attempt_ >= deadline) break;
-    clock_.sleep_for(next_attempt_ - clock_.now());
   }
   return fail(last.code(), last.message() + " (reopen failed, retrying with backoff)");
 }

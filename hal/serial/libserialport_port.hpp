@@ -5,7 +5,8 @@
 // lines); the pty tests link tests/hal/common/pty_serial_shim.cpp for that.
 // Reconnects by itself: an I/O error or hang-up closes the port; the next read/write then
 // tries to reopen it with exponential backoff (SerialConfig::reopen_backoff_min..max),
-// blocking at most for that call's timeout. While it cannot reopen, calls fail with
+// blocking at most for that call's timeout and trying at least once (at the latest at its
+// deadline) however long the backoff has grown. While it cannot reopen, calls fail with
 // Disconnected / NotFound naming the path. libserialport's SP_ERR_FAIL carries errno, which
 // goes through hal::device::device_error_from_errno (the one errno translation).
 #include <string>

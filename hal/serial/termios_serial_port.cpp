@@ -108,10 +108,10 @@ core::Status<DeviceError> TermiosSerialPort::ensure_open(clock::TimePoint deadli
   if (fd_ >= 0) return {};
   if (!want_open_ && !was_lost_) return core::fail(DeviceError::Closed, config_.path + ": port is not open");
   for (;;) {
-    if (clock_.now() < next_attempt_) {
-      if (next_attempt_ > deadline) break;
-      clock_.sleep_for(next_attempt_ - clock_.now());
-    }
+    // Every call tries at least once, at the latest at its deadline, however long the
+    // backoff has grown: a device that came back is found by the first call after it did.
+    const auto at = std::min(next_attempt_, deadline);
+    if (clock_.now() < at) clock_.sleep_for(at - clock_.now());
     auto st = open();
     if (st) return st;
     const auto max = clock::Duration(config_.reopen_backoff_max);
@@ -119,7 +119,6 @@ core::Status<DeviceError> TermiosSerialPort::ensure_open(clock::TimePoint deadli
     next_attempt_ = clock_.now() + backoff_;
     if (next_attempt_ > deadline) return core::fail(DeviceError::Disconnected, st.message() + " (reopening)");
   }
-  return core::fail(DeviceError::Disconnected, config_.path + ": lost, not reopened yet");
 }
 
 core::Status<DeviceError> TermiosSerialPort::write_all(std::span<const uint8_t> data, Millis timeout) {

@@ -5,7 +5,8 @@
 // It is a real Linux driver and works on any tty (a UART, a USB CDC adapter) as well.
 // The path may be a symlink; it is resolved at every (re)open. A hang-up (POLLHUP, EIO,
 // ENXIO) closes the port; the next call reopens it with exponential backoff
-// (SerialConfig::reopen_backoff_min..max) within that call's timeout.
+// (SerialConfig::reopen_backoff_min..max) within that call's timeout, trying at least once
+// (at the latest at its deadline) however long the backoff has grown.
 #include "hal/clock/clock.hpp"
 #include "hal/serial/serial_port.hpp"
 
