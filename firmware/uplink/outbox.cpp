@@ -21,8 +21,8 @@ struct StmtReset {
 }  // namespace
 
 Outbox::~Outbox() {
-  for (sqlite3_stmt* s : {insert_, next_, delete_, defer_, count_, earliest_}) sqlite3_finalize(s);
-  if (db_) sqlite3_close(db_);
+  for (sqlite3_stmt* s : {insert_, next_, delete_, defer_, undefer_, count_, earliest_}) sqlite3_finalize(s);
+  if (db_ && owned_) sqlite3_close(db_);
 }
 
 core::Error<UplinkError> Outbox::db_error(const char* what) const {
@@ -46,6 +46,17 @@ UplinkStatus Outbox::open(const std::string& path) {
       SQLITE_OK)
     return db_error("open");
   sqlite3_busy_timeout(db_, 2000);
+  return prepare();
+}
+
+UplinkStatus Outbox::open(sqlite3* shared, const std::string& path) {
+  path_ = path;
+  db_ = shared;
+  owned_ = false;
+  return prepare();
+}
+
+UplinkStatus Outbox::prepare() {
   for (const char* sql : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL",
                           "CREATE TABLE IF NOT EXISTS outbox(id INTEGER PRIMARY KEY, record_id TEXT UNIQUE NOT NULL, "
                           "topic TEXT NOT NULL, priority INTEGER NOT NULL, payload BLOB NOT NULL, created INTEGER NOT NULL, "
@@ -61,6 +72,7 @@ UplinkStatus Outbox::open(const std::string& path) {
        "WHERE next_attempt <= ?1 AND priority >= ?2 ORDER BY priority DESC, id LIMIT 1"},
       {&delete_, "DELETE FROM outbox WHERE id = ?1"},
       {&defer_, "UPDATE outbox SET attempts = attempts + 1, next_attempt = ?2 WHERE next_attempt <= ?1"},
+      {&undefer_, "UPDATE outbox SET next_attempt = ?2 WHERE next_attempt > ?1"},
       {&count_, "SELECT count(*) FROM outbox"},
       {&earliest_, "SELECT min(next_attempt) FROM outbox"},
   };
@@ -112,6 +124,14 @@ UplinkStatus Outbox::defer_due(int64_t now_ms, int64_t until_ms) {
   sqlite3_bind_int64(defer_, 1, now_ms);
   sqlite3_bind_int64(defer_, 2, until_ms);
   if (sqlite3_step(defer_) != SQLITE_DONE) return db_error("defer");
+  return {};
+}
+
+UplinkStatus Outbox::undefer_after(int64_t latest_ms, int64_t now_ms) {
+  StmtReset r{undefer_};
+  sqlite3_bind_int64(undefer_, 1, latest_ms);
+  sqlite3_bind_int64(undefer_, 2, now_ms);
+  if (sqlite3_step(undefer_) != SQLITE_DONE) return db_error("undefer");
   return {};
 }
 

@@ -38,6 +38,9 @@ class Outbox {
   Outbox& operator=(const Outbox&) = delete;
 
   UplinkStatus open(const std::string& path);
+  // On the appliance's own connection (Storage::handle(); not closed here): the records
+  // then join the storage's transactions (Storage::begin/commit). `path` names it in errors.
+  UplinkStatus open(sqlite3* shared, const std::string& path);
 
   // false if a record with this record_id is already queued (a duplicate is dropped).
   UplinkResult<bool> enqueue(std::string_view record_id, std::string_view topic, int priority,
@@ -48,6 +51,9 @@ class Outbox {
   // After a failed attempt: every due record gets attempts + 1 and next_attempt = until_ms
   // (the queue keeps its order).
   UplinkStatus defer_due(int64_t now_ms, int64_t until_ms);
+  // Records whose next attempt is later than latest_ms become due at now_ms: a deferral
+  // that far ahead only comes from a clock that went back since.
+  UplinkStatus undefer_after(int64_t latest_ms, int64_t now_ms);
   UplinkResult<int64_t> pending();
   // Earliest next_attempt of any record (INT64_MAX if empty): when to wake the link.
   UplinkResult<int64_t> next_attempt_ms();
@@ -56,12 +62,16 @@ class Outbox {
   UplinkStatus exec(const char* sql);
   core::Error<UplinkError> db_error(const char* what) const;
 
+  UplinkStatus prepare();
+
   sqlite3* db_ = nullptr;
+  bool owned_ = true;
   std::string path_;
   sqlite3_stmt* insert_ = nullptr;
   sqlite3_stmt* next_ = nullptr;
   sqlite3_stmt* delete_ = nullptr;
   sqlite3_stmt* defer_ = nullptr;
+  sqlite3_stmt* undefer_ = nullptr;
   sqlite3_stmt* count_ = nullptr;
   sqlite3_stmt* earliest_ = nullptr;
 };

@@ -74,6 +74,9 @@ bool Uplink::in_window(int64_t now_ms) const {
 
 UplinkStatus Uplink::service(int64_t now_ms, int max_records) {
   const int min_priority = in_window(now_ms) ? INT_MIN : kAlarmPriority;
+  // No deferral reaches beyond the longest backoff: later ones were set before the clock
+  // went back (an appliance restarted with its wall clock behind), and would wait that long.
+  if (auto st = outbox_.undefer_after(now_ms + config_.backoff_max_ms, now_ms); !st) return st;
   for (int sent = 0; sent < max_records; ++sent) {
     auto due = outbox_.next_due(now_ms, record_, min_priority);
     if (!due) return due.error();
