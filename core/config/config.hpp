@@ -24,6 +24,7 @@ struct InstrumentConfig {
   std::string protocol;  // geocom | bundle | sim
   std::string path;      // serial device, or the directory watched for bundles
   std::int64_t baud = 0;
+  std::string import_dir;  // geocom: where the instrument's exports (image + scan) arrive
 };
 
 struct LvdtConfig {
@@ -58,6 +59,19 @@ struct ConsoleConfig {
   std::int64_t line_max = 0;       // longest accepted input line
 };
 
+struct CycleTimeouts {  // [cycle] the time limit of each step of the epoch cycle, ms
+  std::int64_t wake_ms = 0;           // the board's wake step
+  std::int64_t power_up_ms = 0;       // settle time after switching the instrument on
+  std::int64_t instrument_ms = 0;     // until the instrument answers (pings, retries)
+  std::int64_t station_check_ms = 0;  // all control points
+  std::int64_t image_ms = 0;          // the instrument takes the image
+  std::int64_t scan_ms = 0;           // then until the complete epoch (scan) is imported
+  std::int64_t lvdt_ms = 0;           // one LVDT reading (the driver's reply timeout)
+  std::int64_t processing_ms = 0;     // processing against the reference
+  std::int64_t persist_ms = 0;        // storage of the epoch, results and raw files
+  std::int64_t uplink_ms = 0;         // MQTT connect / acknowledgement
+};
+
 struct Config {
   std::string appliance_id;
   std::string data_dir;
@@ -74,6 +88,7 @@ struct Config {
   GpioConfig gpio;
   UplinkConfig uplink;
   ConsoleConfig console;
+  CycleTimeouts cycle;
 };
 
 }  // namespace core::config

@@ -33,6 +33,7 @@ const FieldSpec kSchema[] = {
     {"instrument", "protocol", K::Choice, 0, 0, "geocom|bundle|sim", "geocom", "", RGBDMON_TEXT(instrument.protocol)},
     {"instrument", "path", K::Text, 1, 255, nullptr, nullptr, "", RGBDMON_TEXT(instrument.path)},
     {"instrument", "baud", K::Integer, 1200, 921600, kBauds, "115200", "", RGBDMON_INT(instrument.baud)},
+    {"instrument", "import_dir", K::Text, 1, 255, nullptr, "/var/lib/rgbdmon/import", "", RGBDMON_TEXT(instrument.import_dir)},
     {"lvdt", "protocol", K::Choice, 0, 0, "modbus|ascii|sim", "modbus", "", RGBDMON_TEXT(lvdt.protocol)},
     {"lvdt", "path", K::Text, 1, 255, nullptr, nullptr, "", RGBDMON_TEXT(lvdt.path)},
     {"lvdt", "baud", K::Integer, 1200, 921600, kBauds, "9600", "", RGBDMON_INT(lvdt.baud)},
@@ -58,6 +59,16 @@ const FieldSpec kSchema[] = {
     {"console", "pin_lockout_s", K::Integer, 5, 86400, nullptr, "300", "s", RGBDMON_INT(console.pin_lockout_s)},
     {"console", "socket", K::Text, 1, 107, nullptr, "/run/rgbdmon/console.sock", "", RGBDMON_TEXT(console.socket)},
     {"console", "line_max", K::Integer, 40, 512, nullptr, "200", "", RGBDMON_INT(console.line_max)},
+    {"cycle", "wake_ms", K::Integer, 10, 600000, nullptr, "5000", "ms", RGBDMON_INT(cycle.wake_ms)},
+    {"cycle", "power_up_ms", K::Integer, 0, 600000, nullptr, "200", "ms", RGBDMON_INT(cycle.power_up_ms)},
+    {"cycle", "instrument_ms", K::Integer, 100, 600000, nullptr, "10000", "ms", RGBDMON_INT(cycle.instrument_ms)},
+    {"cycle", "station_check_ms", K::Integer, 100, 3600000, nullptr, "30000", "ms", RGBDMON_INT(cycle.station_check_ms)},
+    {"cycle", "image_ms", K::Integer, 100, 600000, nullptr, "30000", "ms", RGBDMON_INT(cycle.image_ms)},
+    {"cycle", "scan_ms", K::Integer, 100, 7200000, nullptr, "120000", "ms", RGBDMON_INT(cycle.scan_ms)},
+    {"cycle", "lvdt_ms", K::Integer, 10, 60000, nullptr, "500", "ms", RGBDMON_INT(cycle.lvdt_ms)},
+    {"cycle", "processing_ms", K::Integer, 1000, 3600000, nullptr, "300000", "ms", RGBDMON_INT(cycle.processing_ms)},
+    {"cycle", "persist_ms", K::Integer, 100, 600000, nullptr, "30000", "ms", RGBDMON_INT(cycle.persist_ms)},
+    {"cycle", "uplink_ms", K::Integer, 100, 600000, nullptr, "10000", "ms", RGBDMON_INT(cycle.uplink_ms)},
 };
 
 #undef RGBDMON_INT

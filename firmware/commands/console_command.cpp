@@ -14,6 +14,7 @@
 #include <iostream>
 
 #include "core/common/cli_args.hpp"
+#include "firmware/commands/board_path.hpp"
 #include "firmware/commands/clock_text.hpp"
 #include "firmware/commands/commands.hpp"
 #include "firmware/console/attach_client.hpp"
@@ -72,7 +73,7 @@ int console_main(int argc, char** argv) {
       {"tty", true, "serve the console on this terminal (e.g. /dev/ttyS0, /dev/pts/3)", "PATH"},
       {"attach", true, "attach to a running appliance's console socket", "SOCKET"},
       {"config", true, "the site configuration file (docs/config.md)", "FILE"},
-      {"board", true, "the board file read before the site file (board/<name>/board.conf)", "FILE"},
+      {"board", true, kBoardOptionHelp, "NAME|FILE"},
       {"data", true, "the data directory (default: [appliance] data_dir)", "DIR"},
       {"socket", true, "also serve the console on this UNIX socket", "PATH"},
       {"set-pin", false, "set the console PIN (read from stdin) in [console] pin_file"},
@@ -92,7 +93,8 @@ int console_main(int argc, char** argv) {
   const auto config_file = args->get("config");
   if (!config_file) return error("--config FILE is required");
   ConfigEditor config;
-  if (auto st = config.load(args->get("board").value_or(""), *config_file); !st) return error(st.message());
+  const auto board = args->get("board");
+  if (auto st = config.load(board ? find_board_file(*board) : fs::path(), *config_file); !st) return error(st.message());
   const auto& cfg = config.config();
   if (args->has("set-pin")) return set_pin(cfg.console.pin_file);
   const auto tty = args->get("tty");

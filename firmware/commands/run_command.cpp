@@ -1,8 +1,11 @@
 // rgbdmon run --board NAME --config FILE [--data DIR] [--epochs N] [--once]: the appliance.
-// Loads board/<NAME>/board.conf then the site file, opens storage and the raw ring, wires
-// the board's devices, serves the console on [console] socket between the cycle's steps,
-// and runs the epoch cycle on its schedule. Boards: sim (the simulated devices in-process);
-// the ARM boards' device wiring is not written yet.
+// Loads board/<NAME>/board.conf (or a board file; board_path.hpp) then the site file, opens
+// storage and the raw ring, wires the board's devices, serves the console on [console]
+// socket between the cycle's steps, and runs the epoch cycle on its schedule. Wiring: an
+// [instrument] protocol of sim is the sim board (SimBoard: the simulated devices in-process,
+// a simulated clock); anything else is a real board (LinuxBoard: libserialport, libgpiod,
+// GeoCOM or bundle import, Modbus/ASCII LVDT, the real clock). A device that cannot be
+// opened is one line naming it and exit status 1.
 #include <signal.h>
 
 #include <atomic>
@@ -13,12 +16,14 @@
 #include <sstream>
 
 #include "core/common/cli_args.hpp"
+#include "firmware/commands/board_path.hpp"
 #include "firmware/commands/clock_text.hpp"
 #include "firmware/commands/commands.hpp"
 #include "firmware/console/config_editor.hpp"
 #include "firmware/console/console_server.hpp"
 #include "firmware/console/pin_file.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/cycle/linux_board.hpp"
 #include "firmware/cycle/sim_board.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
@@ -36,20 +41,6 @@ void on_signal(int) { g_stop = true; }
 int error(const std::string& what) {
   std::fprintf(stderr, "rgbdmon run: %s\n", what.c_str());
   return 1;
-}
-
-// The board file: a path, or board/<name>/board.conf looked up in the working directory,
-// beside the binary (a checkout or an install) and in the packaged location.
-fs::path board_file(const std::string& board) {
-  if (board.find('/') != std::string::npos) return board;
-  // ./board (a checkout), then beside the binary: <checkout>/build/bin/../../board, an
-  // installed <prefix>/bin/../share/rgbdmon/board, then the packaged location
-  std::error_code ec;
-  const fs::path exe_dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
-  for (const fs::path& base : {fs::path("board"), exe_dir / "../../board", exe_dir / "../share/rgbdmon/board",
-                               fs::path("/usr/share/rgbdmon/board")})
-    if (fs::exists(base / board / "board.conf", ec)) return (base / board / "board.conf").lexically_normal();
-  return fs::path("board") / board / "board.conf";
 }
 
 void print_epoch(const cycle::EpochSummary& e) {
@@ -71,7 +62,7 @@ void print_epoch(const cycle::EpochSummary& e) {
 
 int run_main(int argc, char** argv) {
   const std::vector<core::OptionSpec> specs = {
-      {"board", true, "board name (board/<NAME>/board.conf) or board file", "NAME"},
+      {"board", true, kBoardOptionHelp, "NAME|FILE"},
       {"config", true, "the site configuration file (docs/config.md)", "FILE"},
       {"data", true, "the data directory (default: [appliance] data_dir)", "DIR"},
       {"epochs", true, "stop after N epochs (default: run until SIGTERM)", "N"},
@@ -92,8 +83,6 @@ int run_main(int argc, char** argv) {
   const auto board = args->get("board");
   const auto site = args->get("config");
   if (!board || !site) return error("--board NAME and --config FILE are required (see --help)");
-  if (*board != "sim" && board->find("sim") == std::string::npos)
-    return error("board '" + *board + "': only the sim board is wired so far");
   auto epochs = args->get_long("epochs", args->has("once") ? 1 : 0);
   if (!epochs || *epochs < 0) return error("--epochs must be a non-negative integer");
   cycle::SimBoardOptions options;
@@ -109,7 +98,7 @@ int run_main(int argc, char** argv) {
   }
 
   console::ConfigEditor config;
-  if (auto st = config.load(board_file(*board), *site); !st) return error(st.message());
+  if (auto st = config.load(find_board_file(*board), *site); !st) return error(st.message());
   const auto& cfg = config.config();
   const fs::path data = args->get("data").value_or(cfg.data_dir);
   std::error_code ec;
@@ -122,19 +111,31 @@ int run_main(int argc, char** argv) {
   if (auto st = ring.open(data / "raw", std::uint64_t(cfg.raw_quota_mb) << 20, size_t(cfg.raw_quota_mb) + 16); !st)
     return error(st.message());
 
-  cycle::SimBoard sim(cfg, data, options);
-  if (auto st = sim.start(); !st) return error(st.message());
+  // The board's devices: simulated (sim board) or the Linux drivers.
+  const bool simulated = cfg.instrument.protocol == "sim";
+  std::optional<cycle::SimBoard> sim;
+  std::optional<cycle::LinuxBoard> real;
+  cycle::CycleDevices devices;
+  if (simulated) {
+    sim.emplace(cfg, data, options);
+    if (auto st = sim->start(); !st) return error(st.message());
+    devices = sim->devices();
+  } else {
+    real.emplace(cfg, data);
+    if (auto st = real->start(); !st) return error(st.message());
+    devices = real->devices();
+  }
   // The uplink, when [uplink] host is set: outbox in the same database, MQTT over mutual TLS.
   hal::tls::MbedtlsChannel channel;
   uplink::Outbox outbox;
   std::unique_ptr<uplink::MqttSession> session;
   std::unique_ptr<uplink::Uplink> link;
-  auto devices = sim.devices();
   if (!cfg.uplink.host.empty()) {
     if (auto st = channel.configure({cfg.uplink.ca, cfg.uplink.cert, cfg.uplink.key, ""}); !st) return error(st.message());
     if (auto st = outbox.open(db.file().string()); !st) return error(st.message());
     uplink::SessionConfig sc{cfg.appliance_id, cfg.uplink.host, std::uint16_t(cfg.uplink.port)};
     sc.max_packet_bytes = uplink::Uplink::max_record_bytes(size_t(cfg.capacities.features)) + 512;  // + header, topic
+    sc.connect_timeout_ms = sc.ack_timeout_ms = int(cfg.cycle.uplink_ms);
     session = std::make_unique<uplink::MqttSession>(channel, sc);
     uplink::UplinkConfig uc;
     uc.window_start_min = cfg.uplink.window_start_min;
@@ -143,8 +144,10 @@ int run_main(int argc, char** argv) {
     link = std::make_unique<uplink::Uplink>(outbox, *session, uc);
     devices.uplink = link.get();
   }
-  cycle::EpochCycle cycle(cfg, std::move(devices), db, ring, data);
-  cycle.set_time_base(std::int64_t(std::time(nullptr)));
+  const auto clock_zero = std::chrono::duration_cast<std::chrono::seconds>(devices.schedule_clock->now().time_since_epoch());
+  cycle::EpochCycle cycle(cfg, std::move(devices), db, ring, data, cycle::cycle_settings(cfg));
+  cycle.set_time_base(std::int64_t(std::time(nullptr)) - clock_zero.count());
+  if (auto st = cycle.start(); !st) return error(st.message());
   if (auto st = cycle.start(); !st) return error(st.message());
 
   // The console on the appliance's UNIX socket, served between the cycle's steps.
@@ -165,8 +168,8 @@ int run_main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   signal(SIGPIPE, SIG_IGN);
-  std::printf("rgbdmon run: board %s, data %s, console %s, every %lld s (simulated clock)\n", board->c_str(),
-              data.c_str(), socket.c_str(), (long long)cfg.schedule_interval_s);
+  std::printf("rgbdmon run: board %s, data %s, console %s, every %lld s%s\n", board->c_str(), data.c_str(),
+              socket.c_str(), (long long)cfg.schedule_interval_s, simulated ? " (simulated clock)" : "");
   for (std::int64_t n = 0; !g_stop && (*epochs == 0 || n < *epochs); ++n) {
     if (n > 0) {
       server.poll_once(200);  // the console's commands run while the cycle sleeps

@@ -78,6 +78,9 @@ core::Status<CycleError> EpochCycle::start() {
       if (auto st = db_.set_reference(id); !st) return fail(CycleError::Reference, st.message());
   }
   if (auto n = db_.epoch_count()) epochs_run_ = *n;
+  std::vector<storage::EpochRecord> newest;
+  newest.reserve(1);
+  if (db_.recent_epochs(1, newest) && !newest.empty()) last_epoch_time_ = newest[0].time;
   return {};
 }
 
@@ -148,12 +151,34 @@ const EpochSummary& EpochCycle::run_epoch_now() {
       power_cycle_next_ = true;
     break;
   }
-  for (CycleState s : {CycleState::Persist, CycleState::Queue, CycleState::PowerDown})
-    if (auto st = enter(s); !st) record_event("error", std::string(to_string(s)) + ": " + st.message());
+  for (CycleState s : {CycleState::Persist, CycleState::Queue, CycleState::PowerDown}) {
+    auto st = enter(s);
+    if (st) continue;
+    const std::string reason = std::string(to_string(s)) + ": " + st.message();
+    record_event("error", reason);
+    if (s == CycleState::Persist) fail_stored_epoch(reason);
+  }
+  last_epoch_time_ = last_.record.time;
   state_ = CycleState::Sleeping;
   ++epochs_run_;
   next_due_ += std::chrono::seconds(config_.schedule_interval_s);
   return last_;
+}
+
+void EpochCycle::fail_stored_epoch(const std::string& reason) {
+  auto& rec = last_.record;
+  if (rec.id == 0) return;  // not stored at all: the event (or stderr) is all there is
+  rec.reason = rec.status == "ok" ? reason : rec.reason + "; " + reason;
+  rec.status = "failed";
+  if (auto st = db_.update_epoch(rec); !st)
+    std::fprintf(stderr, "rgbdmon run: epoch %lld not marked failed: %s\n", (long long)rec.id, st.message().c_str());
+}
+
+void EpochCycle::drop_bundle() {
+  if (bundle_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(bundle_, ec);
+  bundle_.clear();
 }
 
 void EpochCycle::sleep_until_next() {
@@ -166,6 +191,11 @@ void EpochCycle::sleep_until_next() {
 
 EpochCycle::Step EpochCycle::wake() {
   if (dev_.on_wake) dev_.on_wake(epochs_run_);
+  // ISO 8601 UTC times compare as text. The cycle's clock is monotonic; the time base comes
+  // from the wall clock at start-up, which may have been set back (RTC lost, NTP step).
+  if (!last_epoch_time_.empty() && last_.record.time < last_epoch_time_)
+    record_event("warn", "clock: epoch time " + last_.record.time + " is before the previous epoch's " +
+                             last_epoch_time_ + " (the clock went back)");
   return {};
 }
 
@@ -251,6 +281,7 @@ EpochCycle::Step EpochCycle::acquire() {
     auto got = dev_.importer->poll();
     if (!got) return fail(ControlError::Failed, got.message());
     if (*got) {
+      drop_bundle();  // a re-measurement replaces the first bundle
       bundle_ = **got;
       return load_bundle(bundle_);
     }
@@ -342,6 +373,11 @@ EpochCycle::Step EpochCycle::evaluate_alarm() {
 }
 
 EpochCycle::Step EpochCycle::persist() {
+  // The bundle leaves the import store whatever happens: the ring is the only raw store.
+  struct DropBundle {
+    EpochCycle* c;
+    ~DropBundle() { c->drop_bundle(); }
+  } drop{this};
   auto& rec = last_.record;
   auto id = db_.add_epoch(rec);
   if (!id) return fail(ControlError::Failed, id.message());
@@ -370,8 +406,6 @@ EpochCycle::Step EpochCycle::persist() {
       if (f.is_regular_file(ec))
         if (auto st = ring_.store_file(rec.id, f.path().filename().string(), f.path()); !st)
           return fail(ControlError::Failed, st.message());
-    fs::remove_all(bundle_, ec);
-    bundle_.clear();
   }
   if (last_.reference && rec.status == "ok") {
     if (auto st = db_.set_reference(rec.id); !st) return fail(ControlError::Failed, st.message());

@@ -15,7 +15,10 @@
 // confirmed alarm is sent at once (Uplink::service), other records on the uplink's schedule.
 // A failing step is recorded in storage's events table as "<step>: <reason>", the epoch is
 // stored as failed (or flagged), the instrument is powered down and the next epoch starts
-// afresh; after an instrument timeout the next wake power-cycles it.
+// afresh; after an instrument timeout the next wake power-cycles it. A failing persist
+// (raw quota, disk full) marks the already stored epoch failed; the taken bundle is removed
+// from the import store in every case. An epoch time before the previous epoch's (the wall
+// clock was set back before start-up) is a warning event.
 // It also answers the console (firmware::console::ApplianceControl); between steps the
 // owner's between_steps hook (e.g. ConsoleServer::poll_once) runs.
 // Buffers (image, scan, result, result rows) are reserved in start() from the capacities.
@@ -113,6 +116,9 @@ class EpochCycle final : public console::ApplianceControl {
   Step load_bundle(const std::filesystem::path& dir);
   Step load_reference(std::int64_t id);
   void count_alarm_candidates();
+  // After a failed persist: the stored epoch becomes "failed" with the reason (appended).
+  void fail_stored_epoch(const std::string& reason);
+  void drop_bundle();  // removes the taken bundle from the import store
 
   core::config::Config config_;
   CycleDevices dev_;
@@ -145,6 +151,7 @@ class EpochCycle final : public console::ApplianceControl {
   std::vector<core::wire::PointDisplacement> wire_points_;
   console::StationCheck station_;  // the last station check
   double station_residual_mm_ = 0;
+  std::string last_epoch_time_;  // of the newest stored epoch (a clock that went back shows)
   EpochSummary last_;
 };
 

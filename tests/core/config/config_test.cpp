@@ -261,3 +261,44 @@ TEST(Config, ShippedBoardFilesAreValid) {
   EXPECT_EQ(missing.code(), ConfigError::Unreadable);
   EXPECT_NE(missing.message().find("/nonexistent/x.conf"), std::string::npos);
 }
+
+TEST(Config, CycleTimeoutsAreKeysWithDefaultsAndRanges) {
+  auto d = build(kGood);
+  ASSERT_TRUE(d) << d.message();
+  EXPECT_EQ(d->cycle.wake_ms, 5000);
+  EXPECT_EQ(d->cycle.power_up_ms, 200);
+  EXPECT_EQ(d->cycle.instrument_ms, 10000);
+  EXPECT_EQ(d->cycle.station_check_ms, 30000);
+  EXPECT_EQ(d->cycle.image_ms, 30000);
+  EXPECT_EQ(d->cycle.scan_ms, 120000);
+  EXPECT_EQ(d->cycle.lvdt_ms, 500);
+  EXPECT_EQ(d->cycle.processing_ms, 300000);
+  EXPECT_EQ(d->cycle.persist_ms, 30000);
+  EXPECT_EQ(d->cycle.uplink_ms, 10000);
+  EXPECT_EQ(d->instrument.import_dir, "/var/lib/rgbdmon/import");
+  auto c = build(std::string(kGood) + "[cycle]\nwake_ms = 100\npower_up_ms = 25000\ninstrument_ms = 60000\n"
+                 "station_check_ms = 120000\nimage_ms = 20000\nscan_ms = 900000\nlvdt_ms = 300\n"
+                 "processing_ms = 600000\npersist_ms = 1000\nuplink_ms = 20000\n");
+  ASSERT_TRUE(c) << c.message();
+  EXPECT_EQ(c->cycle.wake_ms, 100);
+  EXPECT_EQ(c->cycle.power_up_ms, 25000);
+  EXPECT_EQ(c->cycle.scan_ms, 900000);
+  EXPECT_EQ(c->cycle.uplink_ms, 20000);
+  const struct {
+    const char* line;
+    const char* expect;
+  } bad[] = {
+      {"scan_ms = 0", "[cycle] scan_ms = '0': out of range (allowed: integer 100 .. 7200000 ms)"},
+      {"lvdt_ms = 1e3", "[cycle] lvdt_ms = '1e3': not an integer"},
+      {"processing_ms = 999", "[cycle] processing_ms = '999': out of range (allowed: integer 1000 .. 3600000 ms)"},
+      {"power_up_ms = -1", "[cycle] power_up_ms = '-1': out of range"},
+  };
+  for (const auto& b : bad) {
+    auto r = build(std::string(kGood) + "[cycle]\n" + b.line + "\n");
+    ASSERT_FALSE(r) << b.line;
+    EXPECT_NE(r.message().find(b.expect), std::string::npos) << r.message();
+  }
+  auto typo = build(std::string(kGood) + "[cycle]\nscan_s = 10\n");
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.message().find("unknown key [cycle] scan_s"), std::string::npos) << typo.message();
+}

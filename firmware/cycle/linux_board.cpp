@@ -1,0 +1,120 @@
+#include "firmware/cycle/linux_board.hpp"
+
+#include "firmware/cycle/absent_line.hpp"
+#include "hal/gpio/gpiod_line.hpp"
+#include "hal/import/import_station.hpp"
+#include "hal/instrument/geocom_instrument.hpp"
+#include "hal/sensor/ascii_lvdt.hpp"
+#include "hal/sensor/modbus_lvdt.hpp"
+#include "hal/serial/libserialport_port.hpp"
+
+namespace firmware::cycle {
+
+namespace fs = std::filesystem;
+using hal::device::DeviceError;
+
+namespace {
+
+constexpr char kNone[] = "none";
+
+// The device's message with what it is for in front ("instrument: /dev/ttyUSB0: ...").
+core::Error<DeviceError> named(const char* what, const core::Error<DeviceError>& e) {
+  return core::fail(e.code, std::string(what) + ": " + e.message);
+}
+
+}  // namespace
+
+LinuxBoard::LinuxBoard(const core::config::Config& config, const fs::path& data_dir)
+    : cfg_(config), store_dir_(data_dir / "incoming") {}
+
+LinuxBoard::~LinuxBoard() = default;
+
+core::Result<std::unique_ptr<hal::gpio::GpioLine>, DeviceError> LinuxBoard::open_line(const std::string& key,
+                                                                                      const std::string& name) {
+  using Line = std::unique_ptr<hal::gpio::GpioLine>;
+  if (name == kNone) return Line(std::make_unique<AbsentLine>());
+  const std::string what = "gpio " + key;
+  if (sim_chip_) {
+    auto l = sim_chip_->line(name, hal::gpio::Direction::Output);
+    if (!l) return named(what.c_str(), l.error());
+    return Line(std::make_unique<hal::simdev::SimGpioLine>(std::move(*l)));
+  }
+  auto l = hal::gpio::GpiodLine::open({cfg_.gpio.chip, name, hal::gpio::Direction::Output, false, "rgbdmon"});
+  if (!l) return named(what.c_str(), l.error());
+  return Line(std::make_unique<hal::gpio::GpiodLine>(std::move(*l)));
+}
+
+core::Status<DeviceError> LinuxBoard::start() {
+  const auto& ins = cfg_.instrument;
+  const auto& lv = cfg_.lvdt;
+  if (ins.protocol == "sim" || lv.protocol == "sim")
+    return core::fail(DeviceError::BadConfig, "[instrument]/[lvdt] protocol = sim needs the sim board (--board sim)");
+
+  fs::path watch;
+  if (ins.protocol == "geocom") {
+    instrument_port_ = std::make_unique<hal::serial::LibSerialPort>(
+        hal::serial::SerialConfig{ins.path, int(ins.baud)}, clock_);
+    if (auto st = instrument_port_->open(); !st) return named("instrument", st.error());
+    instrument_ = std::make_unique<hal::instrument::GeoComInstrument>(*instrument_port_, clock_,
+                                                                      hal::instrument::GeoComConfig{});
+    watch = ins.import_dir;
+  } else {  // bundle
+    instrument_ = std::make_unique<hal::import::ImportStation>(ins.path);
+    watch = ins.path;
+  }
+
+  lvdt_port_ = std::make_unique<hal::serial::LibSerialPort>(hal::serial::SerialConfig{lv.path, int(lv.baud)}, clock_);
+  if (auto st = lvdt_port_->open(); !st) return named("lvdt", st.error());
+  const std::chrono::milliseconds timeout(cfg_.cycle.lvdt_ms);
+  if (lv.protocol == "modbus") {
+    hal::sensor::ModbusLvdtConfig mc;
+    mc.slave = uint8_t(lv.address);
+    mc.function = uint8_t(lv.function);
+    mc.address = uint16_t(lv.reg);
+    mc.order = lv.word_order == "lsw_first" ? core::protocol::WordOrder::LowFirst : core::protocol::WordOrder::HighFirst;
+    mc.scale = lv.scale;
+    mc.timeout = timeout;
+    lvdt_ = std::make_unique<hal::sensor::ModbusLvdt>(*lvdt_port_, clock_, mc);
+  } else {  // ascii
+    hal::sensor::AsciiLvdtConfig ac;
+    ac.timeout = timeout;
+    lvdt_ = std::make_unique<hal::sensor::AsciiLvdt>(*lvdt_port_, clock_, ac);
+  }
+
+  if (cfg_.gpio.chip == "sim") {
+    std::vector<std::string> names;
+    for (const auto* n : {&cfg_.gpio.instrument_power, &cfg_.gpio.alarm_out})
+      if (*n != kNone) names.push_back(*n);
+    sim_chip_.emplace(std::move(names));
+  }
+  auto power = open_line("instrument_power", cfg_.gpio.instrument_power);
+  if (!power) return power.error();
+  power_ = std::move(*power);
+  if (auto st = power_->set(false); !st) return named("gpio instrument_power", st.error());
+  if (cfg_.gpio.alarm_out != kNone) {
+    auto alarm = open_line("alarm_out", cfg_.gpio.alarm_out);
+    if (!alarm) return alarm.error();
+    alarm_ = std::move(*alarm);
+  }
+
+  hal::import::ImportConfig ic;
+  ic.watch_dir = watch;
+  ic.store_dir = store_dir_;
+  importer_ = std::make_unique<hal::import::BundleImporter>(ic, clock_);
+  if (auto st = importer_->open(); !st) return core::fail(DeviceError::NotFound, "instrument exports: " + st.message());
+  return {};
+}
+
+CycleDevices LinuxBoard::devices() {
+  CycleDevices d;
+  d.instrument = instrument_.get();
+  d.lvdt = lvdt_.get();
+  d.instrument_power = power_.get();
+  d.alarm_out = alarm_.get();
+  d.importer = importer_.get();
+  d.schedule_clock = &clock_;
+  d.step_clock = &clock_;
+  return d;
+}
+
+}  // namespace firmware::cycle

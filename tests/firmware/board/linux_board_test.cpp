@@ -1,0 +1,217 @@
+// The real boards' wiring (LinuxBoard) on the host: the board file's devices are the
+// simulated devices' pseudo-terminals, opened by the product's drivers (libserialport,
+// with the test-only pty shim linked in; GeoCOM; Modbus), GPIO lines from the simulated chip
+// or absent ("none"); one epoch of the same EpochCycle runs through it. A device that is
+// missing is one error naming it, in-process and as `rgbdmon run`'s exit status.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <utility>
+
+#include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/cycle/linux_board.hpp"
+#include "hal/sim/simulator.hpp"
+#include "hal/simdev/sim_geocom_device.hpp"
+#include "hal/simdev/sim_lvdt.hpp"
+#include "tests/hal/common/temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace firmware;
+
+core::config::Config board_config(const fs::path& dir) {
+  core::config::Config c;
+  c.appliance_id = "board-test";
+  c.schedule_interval_s = 3600;
+  c.raw_quota_mb = 64;
+  c.station_tolerance_mm = 3.0;
+  c.control_points = {{"CP1", 10.0, 25.0, 1.5}, {"CP2", -8.0, 24.0, 1.2}};
+  c.alarm_dh_limit_mm = 5.0;
+  c.alarm_significance = 0.05;
+  c.capacities = {320, 240, 10000, 2000, 16};
+  c.instrument = {"geocom", (dir / "geocom").string(), 115200, (dir / "import").string()};
+  c.lvdt.protocol = "modbus";
+  c.lvdt.path = (dir / "lvdt").string();
+  c.lvdt.baud = 9600;
+  c.lvdt.address = 1;
+  c.lvdt.function = 3;
+  c.lvdt.word_order = "msw_first";
+  c.lvdt.scale = 1.0;
+  c.gpio = {"sim", "INSTR_PWR", "none", "none", "none", "none"};
+  c.cycle = {5000, 0, 5000, 10000, 5000, 5000, 300, 60000, 10000, 1000};
+  return c;
+}
+
+// The simulated instrument and LVDT behind ptys at <dir>/geocom and <dir>/lvdt.
+struct Devices {
+  hal::simdev::SimGeoComDevice geocom;
+  hal::simdev::SimModbusLvdt lvdt;
+  Devices(const fs::path& dir, const core::config::Config& c)
+      : geocom((dir / "geocom").string(), scene(c)), lvdt((dir / "lvdt").string(), hal::simdev::SimLvdtConfig{}) {
+    EXPECT_TRUE(geocom.start());
+    EXPECT_TRUE(lvdt.start());
+  }
+  static hal::simdev::SimGeoComScene scene(const core::config::Config& c) {
+    hal::simdev::SimGeoComScene s;
+    s.station = {0, 0, 0, 0};
+    for (const auto& cp : c.control_points) s.targets.push_back({cp.x, cp.y, cp.h});
+    return s;
+  }
+};
+
+TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
+  rgbdmon_test::TempDir tmp;
+  const fs::path dir = tmp.file("dev"), data = tmp.file("data");
+  fs::create_directories(dir / "import");
+  fs::create_directories(data);
+  const auto cfg = board_config(dir);
+  Devices sim(dir, cfg);
+  sim.lvdt.state().set(2.5);
+
+  cycle::LinuxBoard board(cfg, data);
+  auto st = board.start();
+  ASSERT_TRUE(st) << st.message();
+  auto dev = board.devices();
+  ASSERT_TRUE(dev.instrument && dev.lvdt && dev.instrument_power && dev.importer);
+  EXPECT_EQ(dev.alarm_out, nullptr);  // "none"
+  auto t = dev.instrument->ping();
+  ASSERT_TRUE(t) << t.message();
+  auto mm = dev.lvdt->read();
+  ASSERT_TRUE(mm) << mm.message();
+  EXPECT_NEAR(mm->mm, 2.5, 1e-6);
+
+  // The instrument's export of this epoch is already in the import directory.
+  hal::sim::SimConfig sc;
+  sc.width = 320;
+  sc.height = 240;
+  sc.pixel_angle_arcsec = 18.3 * 2592 / 320;
+  sc.scan_points = 6000;
+  sc.supersample = 1;
+  sc.loads_mm = {0};
+  ASSERT_TRUE(hal::sim::Simulator::validate(sc));
+  hal::sim::Simulator simulator(sc);
+  ASSERT_TRUE(simulator.write_epoch(0, dir / "import" / "epoch-0001"));
+
+  storage::Storage db;
+  ASSERT_TRUE(db.open(data / "rgbdmon.db"));
+  storage::RawRing ring;
+  ASSERT_TRUE(ring.open(data / "raw", 64u << 20, 32));
+  cycle::CycleSettings settings = cycle::cycle_settings(cfg);
+  settings.reports = false;
+  cycle::EpochCycle epochs(cfg, dev, db, ring, data, settings);
+  auto started = epochs.start();
+  ASSERT_TRUE(started) << started.message();
+  const auto& e = epochs.run_epoch_now();
+  EXPECT_EQ(e.record.status, "ok") << e.record.reason;
+  EXPECT_TRUE(e.reference);
+  ASSERT_TRUE(e.record.lvdt_mm);
+  EXPECT_NEAR(*e.record.lvdt_mm, 2.5, 1e-6);
+  EXPECT_FALSE(fs::exists(dir / "import" / "epoch-0001"));  // taken
+  auto n = db.epoch_count();
+  ASSERT_TRUE(n);
+  EXPECT_EQ(*n, 1);
+}
+
+TEST(LinuxBoard, MissingDevicesAreNamed) {
+  rgbdmon_test::TempDir tmp;
+  const fs::path dir = tmp.file("dev"), data = tmp.file("data");
+  fs::create_directories(dir / "import");
+  auto cfg = board_config(dir);
+  {  // no instrument at the path
+    cycle::LinuxBoard board(cfg, data);
+    auto st = board.start();
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.message().rfind("instrument: ", 0), 0u) << st.message();
+    EXPECT_NE(st.message().find((dir / "geocom").string()), std::string::npos) << st.message();
+  }
+  Devices sim(dir, cfg);
+  {  // a GPIO chip that is not there
+    cfg.gpio.chip = "rgbdmon-no-such-chip";
+    cycle::LinuxBoard board(cfg, data);
+    auto st = board.start();
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.message().rfind("gpio instrument_power: ", 0), 0u) << st.message();
+    EXPECT_NE(st.message().find("rgbdmon-no-such-chip"), std::string::npos) << st.message();
+  }
+  {  // bundle import from a directory that is not mounted; all GPIO lines absent
+    cfg.instrument = {"bundle", (dir / "usb-stick").string(), 115200, ""};
+    cfg.gpio = {"gpiochip0", "none", "none", "none", "none", "none"};
+    cycle::LinuxBoard board(cfg, data);
+    auto st = board.start();
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.message().find((dir / "usb-stick").string() + ": import directory does not exist"), std::string::npos)
+        << st.message();
+    fs::create_directories(dir / "usb-stick");
+    cycle::LinuxBoard again(cfg, data);
+    ASSERT_TRUE(again.start());
+    auto dev = again.devices();
+    EXPECT_FALSE(dev.instrument->capabilities().motorized);
+    EXPECT_TRUE(dev.instrument->ping());
+    EXPECT_TRUE(dev.instrument_power->set(true));  // absent: nothing to switch
+  }
+}
+
+// Output (stdout + stderr) and exit status of an rgbdmon command line.
+std::pair<std::string, int> rgbdmon(const std::string& args) {
+  const std::string cmd = std::string(RGBDMON_BINARY_DIR "/bin/rgbdmon ") + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return {"popen failed", -1};
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = ::pclose(p);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+TEST(BoardOption, RunAndConsoleFindTheBoardTheSameWay) {
+  auto [run_help, rc1] = rgbdmon("run --help");
+  if (rc1 == 127) GTEST_SKIP() << "the built rgbdmon cannot run here: " << run_help;
+  auto [console_help, rc2] = rgbdmon("console --help");
+  EXPECT_EQ(rc1, 0);
+  EXPECT_EQ(rc2, 0);
+  const std::string text = "board NAME (board/<NAME>/board.conf in ./board, beside the binary";
+  EXPECT_NE(run_help.find(text), std::string::npos) << run_help;
+  EXPECT_NE(console_help.find(text), std::string::npos) << console_help;
+  rgbdmon_test::TempDir tmp;
+  const std::string site = tmp.file("site.conf");
+  std::ofstream(site) << "[appliance]\nid = t\ndata_dir = " << tmp.file("data") << "\n";
+  // a name that is nowhere: both name the same path
+  auto [run_out, rc3] = rgbdmon("run --board no-such-board --config " + site + " --once");
+  auto [console_out, rc4] = rgbdmon("console --board no-such-board --config " + site + " --tty /dev/null");
+  EXPECT_EQ(rc3, 1);
+  EXPECT_EQ(rc4, 2);  // the console's usage/config errors
+  EXPECT_NE(run_out.find("board/no-such-board/board.conf"), std::string::npos) << run_out;
+  EXPECT_NE(console_out.find("board/no-such-board/board.conf"), std::string::npos) << console_out;
+  // a name that is in the checkout (found beside the binary from any directory)
+  auto [sim_out, rc5] = rgbdmon("console --board sim --config " + site + " --tty " + tmp.file("no-tty"));
+  EXPECT_NE(rc5, 0);
+  EXPECT_EQ(sim_out.find("board.conf"), std::string::npos) << sim_out;  // the board file was found and read
+  EXPECT_NE(sim_out.find(tmp.file("no-tty") + ": cannot open"), std::string::npos) << sim_out;
+}
+
+TEST(LinuxBoard, RunCommandExitsNonZeroWithOneLineNamingTheDevice) {
+  rgbdmon_test::TempDir tmp;
+  const fs::path board = tmp.file("board.conf"), site = tmp.file("site.conf");
+  std::ofstream(board) << "[capacities]\nimage_width = 320\nimage_height = 240\nscan_points = 10000\nfeatures = 2000\n"
+                          "[instrument]\nprotocol = geocom\npath = "
+                       << tmp.file("ttyNOTHERE")
+                       << "\n[lvdt]\nprotocol = modbus\npath = /dev/null\n"
+                          "[gpio]\nchip = sim\ninstrument_power = PWR\nsensor_power = none\nstatus_led = none\n"
+                          "alarm_out = none\nwake_in = none\n";
+  std::ofstream(site) << "[appliance]\nid = t\ndata_dir = " << tmp.file("data") << "\n[console]\nsocket = "
+                      << tmp.file("c.sock") << "\npin_file = " << tmp.file("pin") << "\n";
+  auto [out, rc] = rgbdmon("run --board " + board.string() + " --config " + site.string() + " --once");
+  if (rc == 127) GTEST_SKIP() << "the built rgbdmon cannot run here: " << out;
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+  EXPECT_EQ(out.rfind("rgbdmon run: instrument: ", 0), 0u) << out;
+  EXPECT_NE(out.find(tmp.file("ttyNOTHERE")), std::string::npos) << out;
+}
+
+}  // namespace
