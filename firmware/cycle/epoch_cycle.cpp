@@ -106,6 +106,15 @@ void EpochCycle::record_event(const char* level, const std::string& message) {
 EpochCycle::Step EpochCycle::enter(CycleState s) {
   if (between_steps_) between_steps_();
   state_ = s;
+  const auto t0 = dev_.step_clock->now();
+  Step st = run_step(s);
+  const auto limit = t_.limit(s);  // steps that cannot be cut short are checked afterwards
+  if (st && limit.count() > 0 && dev_.step_clock->now() - t0 > limit)
+    return fail(ControlError::Timeout, "took longer than " + std::to_string(limit.count()) + " ms");
+  return st;
+}
+
+EpochCycle::Step EpochCycle::run_step(CycleState s) {
   switch (s) {
     case CycleState::Wake: return wake();
     case CycleState::PowerOn: return power_on();
@@ -263,6 +272,7 @@ EpochCycle::Step EpochCycle::measure_control_points() {
 
 EpochCycle::Step EpochCycle::station_check() {
   station_residual_mm_ = 0;
+  if (!dev_.instrument->capabilities().motorized) return {};  // import only: nothing to aim at
   if (auto st = measure_control_points(); !st) return st;
   const auto* check = &station_;
   for (const auto& p : check->points) station_residual_mm_ = std::max(station_residual_mm_, p.deviation_mm);
@@ -275,7 +285,10 @@ EpochCycle::Step EpochCycle::station_check() {
 }
 
 EpochCycle::Step EpochCycle::acquire() {
+  const auto t0 = dev_.step_clock->now();
   if (auto st = dev_.instrument->take_image(); !st) return fail(from_instrument(st.code()), st.message());
+  if (dev_.step_clock->now() - t0 > t_.image)
+    return fail(ControlError::Timeout, "the image took longer than " + std::to_string(t_.image.count()) + " ms");
   const auto deadline = dev_.step_clock->now() + t_.acquire;
   for (;;) {
     auto got = dev_.importer->poll();

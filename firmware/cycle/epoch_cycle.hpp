@@ -110,6 +110,7 @@ class EpochCycle final : public console::ApplianceControl {
   Step power_down();
 
   Step enter(CycleState s);  // runs the step of s (with the between-steps hook first)
+  Step run_step(CycleState s);
   void record_event(const char* level, const std::string& message);
   void iso_time(std::string& out) const;
   Step measure_control_points();  // into station_
