@@ -24,7 +24,7 @@ struct InstrumentConfig {
   std::string protocol;  // geocom | bundle | sim
   std::string path;      // serial device, or the directory watched for bundles
   std::int64_t baud = 0;
-  std::string import_dir;  // geocom: where the instrument's exports (image + scan) arrive
+  std::string import_dir{};  // geocom: where the instrument's exports (image + scan) arrive
 };
 
 struct LvdtConfig {
