@@ -37,11 +37,13 @@ class BsplineImage {
  private:
   // 4x4 tap sum around the integer (ix, iy) with 6x the weights of wx, wy (column l)
   float taps(int ix, int iy, const float (&wx)[4][kLanes], const float (&wy)[4][kLanes], int l) const {
-    const float* p = data_ + (size_t(iy) - 1) * step_ + size_t(ix) - 1;
-    float s = 0;
-    for (int r = 0; r < 4; ++r, p += step_)
-      s += wy[r][l] * (wx[0][l] * p[0] + wx[1][l] * p[1] + wx[2][l] * p[2] + wx[3][l] * p[3]);
-    return s * (1.f / 36);
+    const float* p0 = data_ + (size_t(iy) - 1) * step_ + size_t(ix) - 1;
+    const float* p1 = p0 + step_;
+    const float* p2 = p1 + step_;
+    const float* p3 = p2 + step_;
+    float col[4];  // vertical pass first: 4 contiguous columns at once (one vector)
+    for (int c = 0; c < 4; ++c) col[c] = wy[0][l] * p0[c] + wy[1][l] * p1[c] + wy[2][l] * p2[c] + wy[3][l] * p3[c];
+    return (wx[0][l] * col[0] + wx[1][l] * col[1] + wx[2][l] * col[2] + wx[3][l] * col[3]) * (1.f / 36);
   }
   static int floor_int(float x) {  // without a libm call
     const int i = int(x);

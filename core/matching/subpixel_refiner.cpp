@@ -57,23 +57,45 @@ void SubpixelRefiner::load_subset(const Subset& s, float offset, Scratch& w) con
 
 void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
   load_subset(s, 0.f, w);
-  const int r = radius_;
-  double sum = 0, sum2 = 0;
-  cv::Matx<double, 6, 6> h = cv::Matx<double, 6, 6>::zeros();
+  // H(a, b) = sum of g_a g_b m_a m_b over the subset, J = (fx, fx dx, fx dy, fy, fy dx, fy dy):
+  // per gradient product (xx, xy, yy) the moments 1, dx, dy, dx^2, dx dy, dy^2, from per-row
+  // sums of 1, dx, dx^2 (vectorised) weighted by the row's dy.
+  enum { kOne, kDx, kDy, kDx2, kDxDy, kDy2 };
+  double sum = 0, sum2 = 0, t[3][6] = {};
   for (int row = 0; row < side_; ++row) {
-    const double dy = row - r;
-    for (int k = 0; k < side_; ++k) {
-      const size_t i = size_t(row * stride_ + k);
-      const double f = w.f[i], fx = w.gx[i], fy = w.gy[i], dx = dx_[i];
-      sum += f;
-      sum2 += f * f;
-      const double j[6] = {fx, fx * dx, fx * dy, fy, fy * dx, fy * dy};
-      for (int a = 0; a < 6; ++a)
-        for (int b = a; b < 6; ++b) h(a, b) += j[a] * j[b];
+    float a[11][kLanes] = {};
+    for (int i = row * stride_; i < (row + 1) * stride_; i += kLanes)
+      for (int l = 0; l < kLanes; ++l) {
+        const int k = i + l;
+        const float f = w.f[size_t(k)], fx = w.gx[size_t(k)], fy = w.gy[size_t(k)], dx = dx_[size_t(k)];
+        const float g[3] = {fx * fx, fx * fy, fy * fy};
+        a[9][l] += f;
+        a[10][l] += f * f;
+        for (int q = 0; q < 3; ++q) {
+          a[3 * q][l] += g[q];
+          a[3 * q + 1][l] += g[q] * dx;
+          a[3 * q + 2][l] += g[q] * dx * dx;
+        }
+      }
+    double r[11] = {};
+    for (int j = 0; j < 11; ++j)
+      for (int l = 0; l < kLanes; ++l) r[j] += a[j][l];
+    const double dy = row - radius_;
+    sum += r[9];
+    sum2 += r[10];
+    for (int q = 0; q < 3; ++q) {
+      t[q][kOne] += r[3 * q];
+      t[q][kDx] += r[3 * q + 1];
+      t[q][kDy] += dy * r[3 * q];
+      t[q][kDx2] += r[3 * q + 2];
+      t[q][kDxDy] += dy * r[3 * q + 1];
+      t[q][kDy2] += dy * dy * r[3 * q];
     }
   }
+  static constexpr int kMoment[3][3] = {{kOne, kDx, kDy}, {kDx, kDx2, kDxDy}, {kDy, kDxDy, kDy2}};
+  cv::Matx<double, 6, 6> h;
   for (int a = 0; a < 6; ++a)
-    for (int b = 0; b < a; ++b) h(a, b) = h(b, a);
+    for (int b = 0; b < 6; ++b) h(a, b) = t[a / 3 + b / 3][kMoment[a % 3][b % 3]];
   const double n = double(side_) * side_;
   s.mean = float(sum / n);
   s.norm = float(std::sqrt(std::max(0.0, sum2 - sum * sum / n)));
