@@ -100,13 +100,13 @@ Status<PipelineError> check_input(const EpochInput& in, const fusion::Capacities
   return {};
 }
 
-// ROI of the scan, restricted by the user's mask; written into the reused `mask`.
-void combine_mask(const cv::Mat& scan_roi, const cv::Mat* user, cv::Mat& mask) {
-  cv::Mat m = mask(cv::Rect(0, 0, scan_roi.cols, scan_roi.rows));
-  if (user && !user->empty())
-    cv::bitwise_and(scan_roi, *user, m);
-  else
-    scan_roi.copyTo(m);
+// The features' mask: the scan's ROI, or with a user mask their intersection, written into
+// the reused `buffer` (without one, nothing is copied).
+cv::Mat feature_mask(const cv::Mat& scan_roi, const cv::Mat* user, cv::Mat& buffer) {
+  if (!user || user->empty()) return scan_roi;
+  cv::Mat m = buffer(cv::Rect(0, 0, scan_roi.cols, scan_roi.rows));
+  cv::bitwise_and(scan_roi, *user, m);
+  return m;
 }
 
 }  // namespace
@@ -146,8 +146,7 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref) {
     s.matcher.emplace(mc, cfg_.capacities.max_width, cfg_.capacities.max_height);
   }
 
-  combine_mask(s.fusion.roi(), ref.roi, s.mask);
-  if (auto st = s.matcher->prepare_reference(*ref.grey, s.mask(cv::Rect(0, 0, cam.width(), cam.height()))); !st)
+  if (auto st = s.matcher->prepare_reference(*ref.grey, feature_mask(s.fusion.roi(), ref.roi, s.mask)); !st)
     return fail(PipelineError::Matching, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
                                                    ref.meta->image_file.c_str(), st.message().c_str()));
   // D of every reference feature, before the fusion's buffers go to the current epochs
@@ -198,8 +197,7 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
 
   const auto t_match = Clock::now();
   const auto& cam = cur.meta->camera;
-  combine_mask(s.fusion.roi(), cur.roi, s.mask);
-  if (auto st = s.matcher->match(*cur.grey, s.mask(cv::Rect(0, 0, cam.width(), cam.height())), s.matches,
+  if (auto st = s.matcher->match(*cur.grey, feature_mask(s.fusion.roi(), cur.roi, s.mask), s.matches,
                                 out.match_stats);
       !st)
     return fail(PipelineError::Matching, strprintf("current epoch %s (%s): %s", eid, cur.meta->image_file.c_str(),
