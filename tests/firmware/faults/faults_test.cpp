@@ -7,6 +7,7 @@
 #include <sys/mount.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -178,6 +179,7 @@ void expect_failed(Rig& r, const cycle::EpochSummary& e, const std::string& step
   EXPECT_EQ(e.record.reason.rfind(step + ": ", 0), 0u) << e.record.reason;
   EXPECT_NE(e.record.reason.find(says), std::string::npos) << e.record.reason;
   EXPECT_GE(r.events_with(e.record.reason), 1) << "event for: " << e.record.reason;
+  std::printf("  epoch %lld %s: %s\n", (long long)e.record.id, e.record.status.c_str(), e.record.reason.c_str());
 }
 
 // The instrument's serial adapter goes away mid-epoch (USB unplugged; its device path
