@@ -6,7 +6,10 @@
 set(_rgbdmon_cv_modules core imgproc features2d calib3d flann imgcodecs)
 add_library(rgbdmon_opencv INTERFACE)
 if(RGBDMON_OPENCV_DIR)
-  find_package(OpenCV REQUIRED COMPONENTS ${_rgbdmon_cv_modules} PATHS ${RGBDMON_OPENCV_DIR} NO_DEFAULT_PATH)
+  # NO_CMAKE_FIND_ROOT_PATH: a cross build's find root is the sysroot, and the prefix is a
+  # build-machine path (e.g. /var/cache/rgbdmon/opencv-minimal-aarch64), not one inside it.
+  find_package(OpenCV REQUIRED COMPONENTS ${_rgbdmon_cv_modules} PATHS ${RGBDMON_OPENCV_DIR}
+               NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
   target_include_directories(rgbdmon_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(rgbdmon_opencv INTERFACE ${OpenCV_LIBS})
   message(STATUS "OpenCV ${OpenCV_VERSION} from ${RGBDMON_OPENCV_DIR}")
