@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <sstream>
@@ -132,7 +133,7 @@ int run_main(int argc, char** argv) {
   std::unique_ptr<uplink::Uplink> link;
   if (!cfg.uplink.host.empty()) {
     if (auto st = channel.configure({cfg.uplink.ca, cfg.uplink.cert, cfg.uplink.key, ""}); !st) return error(st.message());
-    if (auto st = outbox.open(db.file().string()); !st) return error(st.message());
+    if (auto st = outbox.open(db.handle(), db.file().string()); !st) return error(st.message());  // joins the epoch's transaction
     uplink::SessionConfig sc{cfg.appliance_id, cfg.uplink.host, std::uint16_t(cfg.uplink.port)};
     sc.max_packet_bytes = uplink::Uplink::max_record_bytes(size_t(cfg.capacities.features)) + 512;  // + header, topic
     sc.connect_timeout_ms = sc.ack_timeout_ms = int(cfg.cycle.uplink_ms);
@@ -148,7 +149,6 @@ int run_main(int argc, char** argv) {
   cycle::EpochCycle cycle(cfg, std::move(devices), db, ring, data, cycle::cycle_settings(cfg));
   cycle.set_time_base(std::int64_t(std::time(nullptr)) - clock_zero.count());
   if (auto st = cycle.start(); !st) return error(st.message());
-  if (auto st = cycle.start(); !st) return error(st.message());
 
   // The console on the appliance's UNIX socket, served between the cycle's steps.
   std::string pin_problem;
@@ -162,6 +162,9 @@ int run_main(int argc, char** argv) {
   const fs::path socket = args->has("data") ? data / fs::path(cfg.console.socket).filename() : fs::path(cfg.console.socket);
   if (auto st = server.listen(socket.string()); !st) std::fprintf(stderr, "rgbdmon run: console: %s\n", st.message().c_str());
   cycle.set_between_steps([&server] { server.poll_once(0); });
+  // RGBDMON_TRACE=1: the steps and the commits on stderr (the power-loss test's marks)
+  const bool trace = std::getenv("RGBDMON_TRACE") != nullptr;
+  if (trace) cycle.set_trace([](const char* mark) { std::fprintf(stderr, "rgbdmon trace: %s\n", mark); });
 
   struct sigaction sa{};
   sa.sa_handler = on_signal;
@@ -173,6 +176,7 @@ int run_main(int argc, char** argv) {
   for (std::int64_t n = 0; !g_stop && (*epochs == 0 || n < *epochs); ++n) {
     if (n > 0) {
       server.poll_once(200);  // the console's commands run while the cycle sleeps
+      if (link && trace) std::fprintf(stderr, "rgbdmon trace: uplink\n");
       if (link)
         if (auto st = link->service(cycle.now_ms()); !st)
           std::fprintf(stderr, "rgbdmon run: uplink: %s\n", st.message().c_str());
@@ -181,6 +185,7 @@ int run_main(int argc, char** argv) {
     print_epoch(cycle.run_epoch_now());
   }
   // what the last epoch queued leaves before the appliance stops (or powers down)
+  if (link && trace) std::fprintf(stderr, "rgbdmon trace: uplink\n");
   if (link)
     if (auto st = link->service(cycle.now_ms()); !st)
       std::fprintf(stderr, "rgbdmon run: uplink: %s (kept in the outbox)\n", st.message().c_str());

@@ -68,6 +68,13 @@ core::Status<CycleError> EpochCycle::start() {
   last_.record.status.reserve(16);
   next_due_ = dev_.schedule_clock->now();
 
+  // Raw files of the newest epochs without a row: a power cut came between their raw
+  // writes and their commit (persist writes them inside the transaction).
+  while (ring_.newest() > 0) {
+    auto e = db_.epoch(ring_.newest());
+    if (e || e.code() != storage::StorageError::NotFound) break;
+    if (auto st = ring_.remove(ring_.newest()); !st) return fail(CycleError::Storage, st.message());
+  }
   auto ref = db_.reference();
   if (!ref) return fail(CycleError::Storage, ref.message());
   std::int64_t id = *ref;
@@ -106,6 +113,7 @@ void EpochCycle::record_event(const char* level, const std::string& message) {
 EpochCycle::Step EpochCycle::enter(CycleState s) {
   if (between_steps_) between_steps_();
   state_ = s;
+  if (trace_) trace_(to_string(s));
   const auto t0 = dev_.step_clock->now();
   Step st = run_step(s);
   const auto limit = t_.limit(s);  // steps that cannot be cut short are checked afterwards
@@ -160,7 +168,14 @@ const EpochSummary& EpochCycle::run_epoch_now() {
       power_cycle_next_ = true;
     break;
   }
+  // Persist and queue are one transaction (the outbox shares the storage's connection): a
+  // power cut before the commit leaves nothing of the epoch but raw files, which start()
+  // removes; after it, the epoch, its results, the reference and the uplink records are
+  // all there. Nothing is sent before the commit, so an epoch id never leaves twice.
+  auto begun = db_.begin();
+  if (!begun) record_event("error", "persist: " + begun.message());
   for (CycleState s : {CycleState::Persist, CycleState::Queue, CycleState::PowerDown}) {
+    if (s == CycleState::PowerDown) commit_epoch(bool(begun));
     auto st = enter(s);
     if (st) continue;
     const std::string reason = std::string(to_string(s)) + ": " + st.message();
@@ -172,6 +187,23 @@ const EpochSummary& EpochCycle::run_epoch_now() {
   ++epochs_run_;
   next_due_ += std::chrono::seconds(config_.schedule_interval_s);
   return last_;
+}
+
+void EpochCycle::commit_epoch(bool in_transaction) {
+  if (in_transaction)
+    if (auto st = db_.commit(); !st) {
+      std::fprintf(stderr, "rgbdmon run: epoch %lld not stored: %s\n", (long long)last_.record.id, st.message().c_str());
+      last_.record.id = 0;
+      if (last_.reference) reference_id_ = 0, ring_.protect(0);
+    }
+  if (last_.record.id == 0) return;
+  if (trace_) {
+    char mark[40];
+    std::snprintf(mark, sizeof mark, "committed %lld", (long long)last_.record.id);
+    trace_(mark);
+  }
+  if (last_.record.alarm && dev_.uplink)  // the alarm goes now, whatever the transmit window
+    if (auto st = dev_.uplink->service(now_ms()); !st) record_event("error", "queue: alarm not sent yet: " + st.message());
 }
 
 void EpochCycle::fail_stored_epoch(const std::string& reason) {
@@ -414,6 +446,7 @@ EpochCycle::Step EpochCycle::persist() {
     }
   }
   if (!bundle_.empty()) {
+    if (trace_) trace_("raw files");
     std::error_code ec;
     for (const auto& f : fs::directory_iterator(bundle_, ec))
       if (f.is_regular_file(ec))
@@ -462,9 +495,7 @@ EpochCycle::Step EpochCycle::queue() {
   s.alarm = r.alarm ? AlarmState::Alarm : r.significant ? AlarmState::Watch : AlarmState::None;
   const std::int64_t now_ms = s.time_s * 1000;
   if (auto st = dev_.uplink->submit(s, wire_points_, now_ms); !st) return fail(ControlError::Failed, st.message());
-  if (r.alarm)  // the alarm goes now, whatever the transmit window
-    if (auto st = dev_.uplink->service(now_ms); !st) return fail(ControlError::Failed, "alarm not sent yet: " + st.message());
-  return {};
+  return {};  // an alarm is sent once the epoch is committed (commit_epoch)
 }
 
 EpochCycle::Step EpochCycle::power_down() {

@@ -13,6 +13,9 @@
 //   the RawRing) -> queue (uplink) -> power down -> sleep until the next scheduled epoch.
 // Queue: the summary and the points go to the uplink's outbox (core/wire rgbdmon/1); a
 // confirmed alarm is sent at once (Uplink::service), other records on the uplink's schedule.
+// Persist and queue are one SQLite transaction (the outbox on the storage's connection): a
+// power cut leaves the whole epoch or nothing of it; start() removes the raw files of an
+// epoch that never committed.
 // A failing step is recorded in storage's events table as "<step>: <reason>", the epoch is
 // stored as failed (or flagged), the instrument is powered down and the next epoch starts
 // afresh; after an instrument timeout the next wake power-cycles it. A failing persist
@@ -72,6 +75,10 @@ class EpochCycle final : public console::ApplianceControl {
   // Sleeps on the schedule clock until the next epoch is due.
   void sleep_until_next();
   void set_between_steps(std::function<void()> f) { between_steps_ = std::move(f); }
+  // Told the name of each step as it starts, "raw files" before the raw data is written
+  // and "committed <id>" once the epoch is durable (rgbdmon run prints them with
+  // RGBDMON_TRACE=1: the power-loss test kills the appliance at these marks).
+  void set_trace(std::function<void(const char*)> f) { trace_ = std::move(f); }
   // Wall time of schedule clock zero (ISO 8601 UTC times of the epochs count from it).
   void set_time_base(std::int64_t unix_seconds) { time_base_s_ = unix_seconds; }
   // The appliance's time (UTC ms): the time base plus the schedule clock (simulated on the
@@ -120,6 +127,8 @@ class EpochCycle final : public console::ApplianceControl {
   // After a failed persist: the stored epoch becomes "failed" with the reason (appended).
   void fail_stored_epoch(const std::string& reason);
   void drop_bundle();  // removes the taken bundle from the import store
+  // The end of persist + queue: commits them, then sends a confirmed alarm.
+  void commit_epoch(bool in_transaction);
 
   core::config::Config config_;
   CycleDevices dev_;
@@ -128,6 +137,7 @@ class EpochCycle final : public console::ApplianceControl {
   std::filesystem::path data_dir_;
   CycleSettings t_;
   std::function<void()> between_steps_;
+  std::function<void(const char*)> trace_;
 
   CycleState state_ = CycleState::Sleeping;
   std::int64_t epochs_run_ = 0;

@@ -19,9 +19,11 @@ core::Status<InstrumentError> SimExportingStation::take_image() {
   const int loads = int(sim_.config().loads_mm.size());
   const int index = loads ? step_ % loads : 0;
   char name[32];
-  std::snprintf(name, sizeof name, "epoch-%06d", exports_);
-  const fs::path partial = export_dir_ / (std::string(".") + name), final_dir = export_dir_ / name;
   std::error_code ec;
+  do  // a new name, as an instrument gives each export (not one a killed run left there)
+    std::snprintf(name, sizeof name, "epoch-%06d", next_name_++);
+  while (fs::exists(export_dir_ / name, ec));
+  const fs::path partial = export_dir_ / (std::string(".") + name), final_dir = export_dir_ / name;
   fs::create_directories(partial, ec);
   auto rep = sim_.write_epoch(index, partial);
   if (!rep) return core::fail(InstrumentError::Instrument, "simulated export: " + rep.message());

@@ -49,6 +49,7 @@ class SimExportingStation final : public hal::instrument::MultiStation {
   std::filesystem::path export_dir_;
   int step_ = 0;
   int exports_ = 0;
+  int next_name_ = 0;  // export directory names: epoch-000000, ... (skipping ones that exist)
   core::protocol::LvdtStatus lvdt_fault_ = core::protocol::LvdtStatus::Ok;
   hal::sim::EpochReport report_;
 };

@@ -110,6 +110,12 @@ StorageStatus RawRing::evict(size_t i) {
   return fsync_dir(dir_text_.c_str());
 }
 
+StorageStatus RawRing::remove(std::int64_t epoch) {
+  for (size_t i = 0; i < epochs_.size(); ++i)
+    if (epochs_[i].epoch == epoch) return evict(i);
+  return {};
+}
+
 StorageStatus RawRing::make_room(std::int64_t epoch, std::string_view name, std::uint64_t bytes,
                                  std::uint64_t replaced) {
   if (bytes > quota_)

@@ -33,6 +33,9 @@ class RawRing {
   // Complete files of an epoch (temporaries are never listed), sorted by name.
   StorageStatus files(std::int64_t epoch, std::vector<std::string>& out) const;
   bool has(std::int64_t epoch) const;
+  std::int64_t newest() const { return epochs_.empty() ? 0 : epochs_.back().epoch; }  // 0 = none
+  // Removes an epoch's files (e.g. of an epoch whose commit a power cut prevented).
+  StorageStatus remove(std::int64_t epoch);
   std::filesystem::path epoch_dir(std::int64_t epoch) const;
 
   std::uint64_t used_bytes() const { return used_; }

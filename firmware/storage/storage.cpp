@@ -182,18 +182,35 @@ StorageResult<std::int64_t> Storage::epoch_count() {
   return n;
 }
 
+StorageStatus Storage::begin() { return exec("BEGIN IMMEDIATE", "begin"); }
+
+StorageStatus Storage::commit() {
+  // After an I/O error SQLite may have rolled the transaction back itself; what came after
+  // it was then committed statement by statement.
+  if (sqlite3_get_autocommit(db_)) return {};
+  if (auto st = exec("COMMIT", "commit"); !st) {
+    rollback();
+    return st;
+  }
+  return {};
+}
+
+void Storage::rollback() {
+  if (db_ && !sqlite3_get_autocommit(db_)) (void)exec("ROLLBACK", "rollback");
+}
+
 StorageStatus Storage::add_results(std::int64_t epoch, std::span<const ResultRow> rows) {
-  if (auto st = exec("BEGIN IMMEDIATE", "begin results"); !st) return st;
+  if (auto st = exec("SAVEPOINT results", "begin results"); !st) return st;
   for (const ResultRow& r : rows) {
     add_result_.bind(1, epoch).bind(2, r.feature_id).bind(3, r.ref_u).bind(4, r.ref_v).bind(5, r.cur_u);
     add_result_.bind(6, r.cur_v).bind(7, r.dx_mm).bind(8, r.dy_mm).bind(9, r.dh_mm).bind(10, r.d3d_mm);
     add_result_.bind(11, r.sigma_dh_mm);
     if (auto st = done(add_result_, "add results"); !st) {
-      (void)exec("ROLLBACK", "rollback");  // the first error is the one reported
+      (void)exec("ROLLBACK TO results; RELEASE results", "rollback");  // the first error is the one reported
       return st;
     }
   }
-  return exec("COMMIT", "commit results");
+  return exec("RELEASE results", "commit results");
 }
 
 StorageStatus Storage::largest_results(std::int64_t epoch, size_t limit, std::vector<ResultRow>& out) {

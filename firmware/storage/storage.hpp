@@ -40,7 +40,15 @@ class Storage {
   StorageStatus recent_epochs(size_t limit, std::vector<EpochRecord>& out);  // newest first
   StorageResult<std::int64_t> epoch_count();
 
-  // All rows of one epoch in one transaction (replaces rows of the same feature ids).
+  // One transaction around several writes, the outbox's too when it shares this connection
+  // (Outbox::open(handle(), ...)): the cycle stores an epoch, its results, its reference
+  // setting and its uplink records together, so a power cut leaves all of them or none.
+  StorageStatus begin();   // BEGIN IMMEDIATE
+  StorageStatus commit();  // a failed COMMIT rolls back
+  void rollback();
+
+  // All rows of one epoch in one transaction, or in a savepoint inside begin()..commit()
+  // (replaces rows of the same feature ids).
   StorageStatus add_results(std::int64_t epoch, std::span<const ResultRow> rows);
   // The `limit` rows with the largest |dh|.
   StorageStatus largest_results(std::int64_t epoch, size_t limit, std::vector<ResultRow>& out);

@@ -20,6 +20,11 @@ core::Status<ImportError> BundleImporter::open() {
     return core::fail(ImportError::NotFound, cfg_.watch_dir.string() + ": import directory does not exist");
   fs::create_directories(cfg_.store_dir, ec);
   if (ec) return core::fail(ImportError::Io, cfg_.store_dir.string() + ": cannot create: " + ec.message());
+  // The store holds only the bundle of the epoch in progress: what is there now was taken
+  // by an epoch that a power cut stopped before it was stored (and would block a bundle of
+  // the same name).
+  for (fs::directory_iterator it(cfg_.store_dir, ec), end; !ec && it != end; it.increment(ec)) fs::remove_all(it->path(), ec);
+  if (ec) return core::fail(ImportError::Io, cfg_.store_dir.string() + ": cannot clear: " + ec.message());
   return {};
 }
 

@@ -205,7 +205,7 @@ TEST(EpochCycle, ResultsAreQueuedInTheOutboxWhileTheLinkIsDown) {
   ASSERT_TRUE(board.start());
   NoBroker channel;
   uplink::Outbox outbox;
-  ASSERT_TRUE(outbox.open(db.file().string()));
+  ASSERT_TRUE(outbox.open(db.handle(), db.file().string()));  // the cycle's transaction covers it
   uplink::MqttSession session(channel, {"test", "broker.invalid", 8883});
   uplink::Uplink link(outbox, session, {});
   auto devices = board.devices();
