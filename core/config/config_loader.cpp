@@ -79,6 +79,11 @@ ConfigStatus assign(const FieldSpec& f, const std::string& value, const std::str
     case FieldKind::Text:
       if (value.size() < f.min || value.size() > f.max) return bad(ConfigError::OutOfRange, "wrong length");
       break;
+    case FieldKind::Name:
+      if (value.size() < f.min || value.size() > f.max) return bad(ConfigError::OutOfRange, "wrong length");
+      if (value.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.") != std::string::npos)
+        return bad(ConfigError::BadValue, "a character that is not allowed");
+      break;
     case FieldKind::Choice:
       if (!one_of(f.choices, value)) return bad(ConfigError::OutOfRange, "not a known choice");
       break;

@@ -17,7 +17,7 @@ constexpr const char* kBauds = "1200|2400|4800|9600|19200|38400|57600|115200|230
 using K = FieldKind;
 
 const FieldSpec kSchema[] = {
-    {"appliance", "id", K::Text, 1, 32, nullptr, nullptr, "", RGBDMON_TEXT(appliance_id)},
+    {"appliance", "id", K::Name, 1, 32, nullptr, nullptr, "", RGBDMON_TEXT(appliance_id)},
     {"appliance", "data_dir", K::Text, 1, 255, nullptr, nullptr, "", RGBDMON_TEXT(data_dir)},
     {"appliance", "schedule_interval_s", K::Integer, 60, 604800, nullptr, "3600", "s", RGBDMON_INT(schedule_interval_s)},
     {"appliance", "reference_epoch", K::Integer, 0, 9e15, nullptr, "0", "", RGBDMON_INT(reference_epoch)},
@@ -98,6 +98,7 @@ std::string allowed(const FieldSpec& f) {
       return "integer " + number(f.min) + " .. " + number(f.max) + unit;
     case FieldKind::Real: return "number " + number(f.min) + " .. " + number(f.max) + unit;
     case FieldKind::Text: return "text of " + number(f.min) + " .. " + number(f.max) + " characters";
+    case FieldKind::Name: return "text of " + number(f.min) + " .. " + number(f.max) + " characters A-Z a-z 0-9 - _ .";
     case FieldKind::Choice: return std::string("one of ") + f.choices;
     case FieldKind::Window: return "HH:MM-HH:MM (UTC, 00:00 .. 24:00)";
   }

@@ -15,6 +15,7 @@ enum class FieldKind {
   Integer,  // min..max, or one of `choices` when given ("9600|19200")
   Real,     // min..max
   Text,     // length min..max
+  Name,     // length min..max, only A-Z a-z 0-9 - _ . (ids in MQTT topics and file names)
   Choice,   // one of `choices` ("geocom|bundle|sim")
   Window,   // "HH:MM-HH:MM"
 };

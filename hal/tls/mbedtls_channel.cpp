@@ -32,6 +32,10 @@ TlsStatus check_key_mode(const std::string& path) {
                       core::strprintf("tls: key file %s is accessible by group/others (mode %04o); refusing it, "
                                       "make it 0600",
                                       path.c_str(), static_cast<unsigned>(st.st_mode & 07777)));
+  if (st.st_uid != ::geteuid())
+    return core::fail(TlsError::KeyPermissions,
+                      core::strprintf("tls: key file %s is owned by uid %u, not by this user (uid %u); refusing it",
+                                      path.c_str(), static_cast<unsigned>(st.st_uid), static_cast<unsigned>(::geteuid())));
   return {};
 }
 

@@ -2,7 +2,7 @@
 // MbedtlsChannel: SecureChannel on mbedTLS 2.28. TLS 1.2 or later only; the server
 // certificate must chain to the configured CA and match the expected host name; the device
 // presents its own certificate and key (mutual TLS). configure() refuses a private key
-// file readable by group or others. Errors name host:port (or the file) and the mbedTLS
+// file readable by group or others or owned by another user. Errors name host:port (or the file) and the mbedTLS
 // reason; key material is never logged. Contexts are set up once in configure(); connect()
 // reuses them (session reset), so reconnecting does not rebuild the configuration.
 #include <string>
