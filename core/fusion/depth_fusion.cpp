@@ -6,7 +6,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/common/opencv_scope.hpp"
-#include "core/common/opencv_scope.hpp"
 #include "core/common/strings.hpp"
 #include "core/fusion/neighbourhood.hpp"
 #include "core/fusion/plane_fit.hpp"
@@ -23,6 +22,17 @@ int pixel_index(const ScanPoint& p, int width, int height) {
   const int u = std::clamp(int(std::floor(p.u + 0.5f)), 0, width - 1);
   const int v = std::clamp(int(std::floor(p.v + 0.5f)), 0, height - 1);
   return v * width + u;
+}
+
+// The point as the camera sees it; false if it is behind the camera or outside the image.
+// One out-of-line function for both passes of build(): they must agree to the last bit.
+[[gnu::noinline]] bool project_point(const geometry::Camera& camera, const Eigen::Vector3d& base,
+                                     const Eigen::Vector3f& p, ScanPoint& out) {
+  const Eigen::Vector3d off = base + p.cast<double>();
+  geometry::Pixel px;
+  if (!camera.project_offset(off, px) || !camera.inside(px)) return false;
+  out = ScanPoint{float(px.u), float(px.v), float(off.norm()), float(off.x()), float(off.y()), float(off.z())};
+  return true;
 }
 
 // The front-most surface that encloses (u, v), or -1.
@@ -45,7 +55,6 @@ const char* to_string(FusionError e) {
 }
 
 DepthFusion::DepthFusion(const FusionConfig& cfg, const Capacities& cap) : cfg_(cfg), cap_(cap) {
-  projected_.reserve(cap.max_points);
   grid_.reserve(cap.max_width, cap.max_height, cfg.cell_px, cap.max_points);
   roi_buf_.create(cap.max_height, cap.max_width, CV_8U);
   tmp_buf_.create(cap.max_height, cap.max_width, CV_8U);
@@ -64,18 +73,15 @@ Status<FusionError> DepthFusion::build(const geometry::Camera& camera, const io:
                                                          cloud.points.size(), cap_.max_points));
   camera_ = camera;
 
-  // Project every point once, sort them into cells, keep the nearest of each pixel.
-  projected_.clear();
+  // Project every point (twice: the grid's counting sort then needs no staging copy of the
+  // projected points), sort them into cells, keep the nearest of each pixel.
   const Eigen::Vector3d base = cloud.origin - camera.center();
-  for (const Eigen::Vector3f& p : cloud.points) {
-    const Eigen::Vector3d off = base + p.cast<double>();
-    geometry::Pixel px;
-    if (!camera.project_offset(off, px) || !camera.inside(px)) continue;
-    // fits: at most cloud.points.size() <= max_points
-    (void)projected_.try_push(
-        ScanPoint{float(px.u), float(px.v), float(off.norm()), float(off.x()), float(off.y()), float(off.z())});
-  }
-  grid_.assign(projected_.data(), projected_.size(), w, h);
+  ScanPoint sp;
+  grid_.start(w, h);
+  for (const Eigen::Vector3f& p : cloud.points)
+    if (project_point(camera, base, p, sp)) grid_.count(sp);
+  for (const Eigen::Vector3f& p : cloud.points)
+    if (project_point(camera, base, p, sp)) grid_.place(sp);
   const size_t kept = grid_.keep_nearest();
   spacing_px_ = 0;
   if (kept == 0)

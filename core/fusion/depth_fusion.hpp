@@ -94,7 +94,6 @@ class DepthFusion {
   Capacities cap_;
   cv::Mat roi_;
   geometry::Camera camera_;
-  BoundedVector<ScanPoint> projected_;  // in the image, input order (before occlusion)
   ScanGrid grid_;
   cv::Mat roi_buf_, tmp_buf_, tmp_;     // backing stores of the largest image, headers of the current
   double spacing_px_ = 0;

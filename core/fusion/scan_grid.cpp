@@ -25,30 +25,38 @@ int ScanGrid::clamp_cell(double p, int cells) const {
   return std::clamp(c, 0, cells - 1);
 }
 
-void ScanGrid::assign(const ScanPoint* pts, size_t n, int width, int height) {
+void ScanGrid::start(int width, int height) {
   width_ = width;
   height_ = height;
   cells_x_ = (width + cell_px_ - 1) / cell_px_;
   cells_y_ = (height + cell_px_ - 1) / cell_px_;
   const size_t cells = size_t(cells_x_) * size_t(cells_y_);
-  [[maybe_unused]] const bool fits = start_.try_resize(cells + 1) && fill_.try_resize(cells) && sorted_.try_resize(n);
-  assert(fits && "ScanGrid::assign beyond the reserved capacity");
+  [[maybe_unused]] const bool fits = start_.try_resize(cells + 1) && fill_.try_resize(cells);
+  assert(fits && "ScanGrid::start beyond the reserved capacity");
   std::fill(start_.begin(), start_.end(), 0);
-  // by the point's pixel, as keep_nearest() sees it
-  auto cell_of = [&](const ScanPoint& p) {
-    return pixel(p.v, height) / cell_px_ * cells_x_ + pixel(p.u, width) / cell_px_;
-  };
-  for (size_t i = 0; i < n; ++i) ++start_[cell_of(pts[i]) + 1];
+  placing_ = false;
+}
+
+void ScanGrid::offsets() {
+  const size_t cells = fill_.size();
   occupied_ = 0;
   for (size_t c = 0; c < cells; ++c) {
     occupied_ += start_[c + 1] > 0;
     start_[c + 1] += start_[c];
     fill_[c] = start_[c];
   }
-  for (size_t i = 0; i < n; ++i) sorted_[fill_[cell_of(pts[i])]++] = pts[i];
+  [[maybe_unused]] const bool fits = sorted_.try_resize(size_t(start_[cells]));
+  assert(fits && "ScanGrid: more points than reserved");
+  placing_ = true;
+}
+
+void ScanGrid::place(const ScanPoint& p) {
+  if (!placing_) offsets();
+  sorted_[size_t(fill_[size_t(cell_of(p))]++)] = p;
 }
 
 size_t ScanGrid::keep_nearest() {
+  if (!placing_) offsets();  // no point placed
   const size_t cells = size_t(cells_x_) * size_t(cells_y_);
   std::fill(nearest_.begin(), nearest_.end(), -1);
   size_t kept = 0;

@@ -4,7 +4,7 @@
 // points near an image location are found by visiting a few cells instead of the whole scan.
 // keep_nearest() then keeps per pixel only the nearest point (occlusion) with a z-buffer of
 // one cell at a time, not of the whole image (20 MB at 5 MP).
-// All buffers are reserved once (reserve()); assign() and keep_nearest() never allocate.
+// All buffers are reserved once (reserve()); nothing else allocates.
 #include <cstddef>
 
 #include "core/common/bounded_vector.hpp"
@@ -23,13 +23,16 @@ class ScanGrid {
   // Start-up only: capacity for an image of up to max_width x max_height and max_points.
   void reserve(int max_width, int max_height, int cell_px, size_t max_points);
 
-  // Sorts pts[0, n) into the cells of a width x height image (counting sort; a point's cell
-  // is that of its pixel, (u, v) rounded). The caller has checked n and the image size
-  // against the reserved capacities.
-  void assign(const ScanPoint* pts, size_t n, int width, int height);
+  // Counting sort of the points into the cells of a width x height image (a point's cell is
+  // that of its pixel, (u, v) rounded) in two passes over the same points, so that they need
+  // no staging copy: start(), count() each, then place() each in the same order. The caller
+  // has checked their number and the image size against the reserved capacities.
+  void start(int width, int height);
+  void count(const ScanPoint& p) { ++start_[size_t(cell_of(p)) + 1]; }
+  void place(const ScanPoint& p);
   // Keeps in every cell the nearest point (smallest range, the first of equals) of each
   // pixel, in their order; returns the points kept. Pixel of a point: (u, v) rounded,
-  // clamped to the width x height image of assign().
+  // clamped to the width x height image of start().
   size_t keep_nearest();
 
   int cell_px() const { return cell_px_; }
@@ -48,13 +51,18 @@ class ScanGrid {
  private:
   int clamp_cell(double p, int cells) const;
   static int pixel(float p, int size);  // pixel column / row of a point, clamped to the image
+  void offsets();  // the counts become the cells' start offsets
+  int cell_of(const ScanPoint& p) const {
+    return pixel(p.v, height_) / cell_px_ * cells_x_ + pixel(p.u, width_) / cell_px_;
+  }
 
   int cell_px_ = 8;
   int width_ = 0, height_ = 0;
   int cells_x_ = 0, cells_y_ = 0;
   size_t occupied_ = 0;
   BoundedVector<int> start_;  // prefix sums of the counts, cells + 1 entries
-  BoundedVector<int> fill_;   // per-cell write position during assign()
+  BoundedVector<int> fill_;   // per-cell write position during place()
+  bool placing_ = false;      // offsets() done
   BoundedVector<ScanPoint> sorted_;
   BoundedVector<int> nearest_;  // keep_nearest(): per pixel of one cell, index into sorted_ or -1
 };
