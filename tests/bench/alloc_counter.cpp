@@ -1,11 +1,13 @@
 #include "alloc_counter.hpp"
 
+#include <dlfcn.h>
 #include <execinfo.h>
 #include <malloc.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 
 #include "core/common/opencv_scope.hpp"
@@ -31,9 +33,31 @@ Counter g_count[bench::kAllocSources];
 std::atomic<long long> g_live{0};
 thread_local bool t_in_trace = false;
 
+// OpenCV's own worker threads (cv::parallel_for_; Debian's OpenCV runs them on TBB) run only
+// OpenCV code, outside the scopes of the calling thread: a thread whose outermost frame
+// (below libc's thread start) lies in an OpenCV or TBB library is OpenCV's (the project
+// does not use TBB). Decided once per thread, from the bottom of its stack.
+bool on_opencv_thread() {
+  thread_local int kind = 0;  // 0 not decided, 1 OpenCV's, 2 another thread
+  if (kind == 0) {
+    void* frames[64];
+    t_in_trace = true;
+    const int n = backtrace(frames, 64);
+    t_in_trace = false;
+    kind = 2;
+    for (int i = n - 1; n < 64 && i >= 0; --i) {  // a full buffer did not reach the bottom
+      Dl_info info;
+      if (!dladdr(frames[i], &info) || !info.dli_fname || std::strstr(info.dli_fname, "libc.so")) continue;
+      if (std::strstr(info.dli_fname, "libopencv") || std::strstr(info.dli_fname, "libtbb")) kind = 1;
+      break;
+    }
+  }
+  return kind == 1;
+}
+
 AllocSource source() {
   if (hal::sim::SimulationScope::active()) return AllocSource::Simulation;
-  if (core::OpenCvScope::active()) return AllocSource::OpenCv;
+  if (core::OpenCvScope::active() || on_opencv_thread()) return AllocSource::OpenCv;
   if (core::LibraryScope::active()) return AllocSource::Library;
   return AllocSource::Own;
 }

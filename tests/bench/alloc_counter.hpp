@@ -7,7 +7,7 @@
 // Each counted allocation is attributed by the thread scopes active where it happens
 // (core/common/thread_scope.hpp), the first that applies:
 //   Simulation  hal::sim::SimulationScope: the simulated devices of the sim board
-//   OpenCv      core::OpenCvScope: OpenCV's internal temporaries
+//   OpenCv      core::OpenCvScope, and OpenCV's own worker threads: its internal temporaries
 //   Library     core::LibraryScope: C libraries (SQLite, mbedTLS)
 //   Own         everything else: the project's code (and the standard library it calls)
 #include <cstddef>

@@ -35,6 +35,8 @@ size_t expected_own(cycle::CycleState s) {
   switch (s) {
     // TermiosSerialPort sees the hang-up of the power-cycled instrument and reopens it;
     // lost() builds the error message (two std::string) that the reopen then discards.
+    // When the hang-up shows only at the first read (a race with the simulated device),
+    // the GeoCOM attempt's message adds two more and the retry succeeds: see below.
     case cycle::CycleState::WaitInstrument: return 2;
     // BundleImporter::poll, two looks: std::filesystem::directory_iterator and a path per
     // entry, the sorted names, and per look core::io::read_epoch_meta (the JSON tree of
@@ -107,7 +109,10 @@ TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
     std::fill(std::begin(per_state), std::end(per_state), 0);
     bench::alloc_reset();
     bench::alloc_counting(true);
-    if (measured && trace) bench::alloc_trace_own(true);
+    if (measured && trace) {
+      std::fprintf(stderr, "-- epoch %d\n", i + 1);
+      bench::alloc_trace_own(true);
+    }
     mark = 0;
     const auto& e = cyc.run_epoch_now();
     per_state[int(cycle::CycleState::PowerDown)] += own_calls() - mark;
@@ -126,10 +131,13 @@ TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
     for (int k = 1; k < kStates; ++k)
       if (per_state[k]) std::printf(" %s %zu", cycle::to_string(cycle::CycleState(k)), per_state[k]);
     std::printf("\n");
-    for (int k = 1; k < kStates; ++k)
-      EXPECT_EQ(per_state[k], expected_own(cycle::CycleState(k)))
-          << "epoch " << i + 1 << ", step " << cycle::to_string(cycle::CycleState(k))
-          << ": own heap allocations changed (RGBDMON_ALLOC_TRACE=1 shows where)";
+    for (int k = 1; k < kStates; ++k) {
+      const auto step = cycle::CycleState(k);
+      const size_t want = expected_own(step);
+      if (step == cycle::CycleState::WaitInstrument && per_state[k] == want + 2) continue;  // hang-up seen at read
+      EXPECT_EQ(per_state[k], want) << "epoch " << i + 1 << ", step " << cycle::to_string(step)
+                                    << ": own heap allocations changed (RGBDMON_ALLOC_TRACE=1 shows where)";
+    }
     EXPECT_GT(bench::alloc_counts(AllocSource::Simulation).news, 0u);  // the counter and the scopes work
   }
   std::printf("live heap after epochs 3, 4, 5: %lld, %lld, %lld bytes\n", live_after[2], live_after[3], live_after[4]);
