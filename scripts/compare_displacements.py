@@ -44,7 +44,9 @@ def pair(a, b, px):
             for dv in (-1, 0, 1):
                 for j in grid.get((cu + du, cv + dv), ()):
                     d = max(abs(r["ref_u"] - b[j]["ref_u"]), abs(r["ref_v"] - b[j]["ref_v"]))
-                    if j not in used and d <= best_d:
+                    # strict '<' after the first: of equally near rows (features sharing a
+                    # reference keypoint) the first in file order, so identical files pair 1:1
+                    if j not in used and (d < best_d or (best is None and d <= px)):
                         best, best_d = j, d
         if best is not None:
             used.add(best)
