@@ -72,7 +72,7 @@ UplinkStatus Outbox::prepare() {
        "WHERE next_attempt <= ?1 AND priority >= ?2 ORDER BY priority DESC, id LIMIT 1"},
       {&delete_, "DELETE FROM outbox WHERE id = ?1"},
       {&defer_, "UPDATE outbox SET attempts = attempts + 1, next_attempt = ?2 WHERE next_attempt <= ?1"},
-      {&undefer_, "UPDATE outbox SET next_attempt = ?2 WHERE next_attempt > ?1"},
+      {&undefer_, "UPDATE outbox SET next_attempt = ?2 WHERE next_attempt > ?2 AND (attempts = 0 OR next_attempt > ?1)"},
       {&count_, "SELECT count(*) FROM outbox"},
       {&earliest_, "SELECT min(next_attempt) FROM outbox"},
   };

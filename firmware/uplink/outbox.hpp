@@ -52,7 +52,8 @@ class Outbox {
   // (the queue keeps its order).
   UplinkStatus defer_due(int64_t now_ms, int64_t until_ms);
   // Records whose next attempt is later than latest_ms become due at now_ms: a deferral
-  // that far ahead only comes from a clock that went back since.
+  // that far ahead only comes from a clock that went back since. So does a record never
+  // attempted whose next attempt (its queueing time) is later than now_ms: it is due now.
   UplinkStatus undefer_after(int64_t latest_ms, int64_t now_ms);
   UplinkResult<int64_t> pending();
   // Earliest next_attempt of any record (INT64_MAX if empty): when to wake the link.

@@ -9,7 +9,8 @@
 //    oldest first; each is deleted only after its PUBACK;
 //  * any failure defers every due record by an exponential backoff with jitter
 //    (base * 2^(failures-1), capped, then uniformly in [d/2, d]) and drops the link;
-//    a deferral beyond now + the cap (the clock went back since) is due at once.
+//    a deferral beyond now + the cap, or a record never tried that was queued at a later
+//    time (the clock went back since), is due at once.
 // A record's id (appliance/epoch/kind) travels inside the record, so the office drops
 // duplicates (QoS 1 delivers at least once).
 #include <cstdint>

@@ -94,3 +94,25 @@ TEST(Outbox, MinimumPriority) {
   ASSERT_TRUE(*o.next_due(100, r, 10));
   EXPECT_EQ(r.record_id, "a/2/summary");
 }
+
+// The clock went back (an appliance restarted with its clock behind the time the records were
+// queued at, found by the power-loss trials on the simulated clock): a record never tried is
+// due at once; a deferred one waits out its backoff unless that reaches beyond latest_ms.
+TEST(Outbox, ClockWentBackRecordsNeverTriedAreDue) {
+  const std::string path = db_path("outbox-clock");
+  Outbox o;
+  ASSERT_TRUE(o.open(path).ok());
+  ASSERT_TRUE(*o.enqueue("a/1/summary", "t", 0, bytes("e1"), 100000));  // queued at t = 100 s
+  ASSERT_TRUE(*o.enqueue("a/2/summary", "t", 0, bytes("e2"), 10000));
+  ASSERT_TRUE(o.defer_due(10000, 20000).ok());  // a/2 failed at 10 s, next attempt at 20 s
+  OutboxRecord r;
+  // now 12 s (the clock went back from 100 s); the longest backoff is 60 s: latest 72 s
+  ASSERT_TRUE(o.undefer_after(72000, 12000).ok());
+  ASSERT_TRUE(*o.next_due(12000, r));
+  EXPECT_EQ(r.record_id, "a/1/summary");
+  EXPECT_EQ(r.attempts, 0);
+  ASSERT_TRUE(o.remove(r.id).ok());
+  EXPECT_FALSE(*o.next_due(12000, r)) << "a/2 waits for its backoff";
+  ASSERT_TRUE(*o.next_due(20000, r));
+  EXPECT_EQ(r.record_id, "a/2/summary");
+}
