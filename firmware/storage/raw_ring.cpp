@@ -56,7 +56,7 @@ StorageStatus RawRing::open(const fs::path& dir, std::uint64_t quota_bytes, size
     const std::string name = top.path().filename().string();
     const std::int64_t id = top.is_directory() ? epoch_of(name) : 0;
     if (id == 0) {
-      if (is_temp_name(name) && fs::remove(top.path(), ec)) ++cleaned_;
+      if (is_temp_name(name) && fs::remove_all(top.path(), ec) > 0) ++cleaned_;  // a file, or an evicted epoch
       continue;
     }
     std::uint64_t bytes = 0;
@@ -95,8 +95,18 @@ const char* RawRing::path_of(std::int64_t epoch, std::string_view name, PathBuf&
 }
 
 StorageStatus RawRing::evict(size_t i) {
-  PathBuf d;
-  path_of(epochs_[i].epoch, {}, d);
+  // The epoch's directory is first renamed to a temporary name (atomic): a power cut while
+  // its files are removed leaves a temporary, which open() removes, never an epoch directory
+  // with some of its files gone that would be taken for a complete one.
+  PathBuf live, d;
+  path_of(epochs_[i].epoch, {}, live);
+  std::snprintf(d, sizeof d, "%s/.%012lld.evict.tmp", dir_text_.c_str(), (long long)epochs_[i].epoch);
+  if (::rename(live, d) != 0) {
+    if (errno != ENOENT)
+      return fail(StorageError::Io, strprintf("raw ring: cannot remove %s: %s", live, std::strerror(errno)));
+  } else if (auto st = fsync_dir(dir_text_.c_str()); !st) {
+    return st;
+  }
   if (DIR* dp = ::opendir(d)) {
     while (const dirent* e = ::readdir(dp))
       if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) ::unlinkat(::dirfd(dp), e->d_name, 0);

@@ -124,6 +124,34 @@ TEST(RawRing, TemporaryFromACrashIsNotCompleteAndIsCleanedAtStart) {
   EXPECT_FALSE(ring.has(5));
 }
 
+// Eviction renames the epoch's directory to a temporary first: a power cut halfway through
+// removing its files (found by the power-loss trials: epoch.json gone, the scan still there)
+// leaves a temporary that the next start removes, not a partial epoch taken as complete.
+TEST(RawRing, EvictionCutShortLeavesNoPartialEpoch) {
+  TempDir dir("ring-evict");
+  const fs::path raw = dir.path / "raw";
+  {
+    RawRing ring;
+    ASSERT_TRUE(ring.open(raw, 1 << 20, 16));
+    ASSERT_TRUE(ring.store(7, "epoch.json", "{}"));
+    ASSERT_TRUE(ring.store(7, "scan.ply", "ply"));
+    ASSERT_TRUE(ring.store(8, "scan.ply", "ply"));
+    ASSERT_TRUE(ring.remove(7));
+    EXPECT_FALSE(ring.has(7));
+    EXPECT_FALSE(fs::exists(raw / "000000000007"));
+    EXPECT_FALSE(fs::exists(raw / ".000000000007.evict.tmp"));
+  }
+  // What a cut after the rename leaves: the renamed directory with some files left.
+  fs::create_directories(raw / ".000000000006.evict.tmp");
+  std::ofstream(raw / ".000000000006.evict.tmp" / "scan.ply") << "ply";
+  RawRing ring;
+  ASSERT_TRUE(ring.open(raw, 1 << 20, 16));
+  EXPECT_FALSE(fs::exists(raw / ".000000000006.evict.tmp"));
+  EXPECT_FALSE(ring.has(6));
+  EXPECT_EQ(ring.epoch_count(), 1u);
+  EXPECT_TRUE(ring.has(8));
+}
+
 TEST(RawRing, StoreFileCopiesAtomically) {
   TempDir dir("ring-copy");
   const fs::path src = dir.path / "image.jpg";
