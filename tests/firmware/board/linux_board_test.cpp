@@ -169,9 +169,13 @@ std::pair<std::string, int> rgbdmon(const std::string& args) {
   return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
 }
 
+// The shell's status when the built rgbdmon cannot run on this host: 127 not found, 126
+// not executable (an aarch64 build whose tests run under qemu-aarch64: exec format error).
+bool cannot_run(int rc) { return rc == 126 || rc == 127; }
+
 TEST(BoardOption, RunAndConsoleFindTheBoardTheSameWay) {
   auto [run_help, rc1] = rgbdmon("run --help");
-  if (rc1 == 127) GTEST_SKIP() << "the built rgbdmon cannot run here: " << run_help;
+  if (cannot_run(rc1)) GTEST_SKIP() << "the built rgbdmon cannot run here: " << run_help;
   auto [console_help, rc2] = rgbdmon("console --help");
   EXPECT_EQ(rc1, 0);
   EXPECT_EQ(rc2, 0);
@@ -207,7 +211,7 @@ TEST(LinuxBoard, RunCommandExitsNonZeroWithOneLineNamingTheDevice) {
   std::ofstream(site) << "[appliance]\nid = t\ndata_dir = " << tmp.file("data") << "\n[console]\nsocket = "
                       << tmp.file("c.sock") << "\npin_file = " << tmp.file("pin") << "\n";
   auto [out, rc] = rgbdmon("run --board " + board.string() + " --config " + site.string() + " --once");
-  if (rc == 127) GTEST_SKIP() << "the built rgbdmon cannot run here: " << out;
+  if (cannot_run(rc)) GTEST_SKIP() << "the built rgbdmon cannot run here: " << out;
   EXPECT_EQ(rc, 1) << out;
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   EXPECT_EQ(out.rfind("rgbdmon run: instrument: ", 0), 0u) << out;
