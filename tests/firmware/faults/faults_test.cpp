@@ -18,6 +18,7 @@
 #include "firmware/cycle/sim_board.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
+#include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
@@ -30,25 +31,7 @@ using hal::simdev::GeoComFault;
 
 constexpr std::int64_t kTimeBase = 1796000000;  // 2026-11-29, the appliance's wall clock at start
 
-core::config::Config small_config() {
-  core::config::Config c;
-  c.appliance_id = "faults";
-  c.schedule_interval_s = 3600;
-  c.raw_quota_mb = 64;
-  c.station_tolerance_mm = 3.0;
-  c.control_points = {{"CP1", 10.0, 25.0, 1.5}, {"CP2", -8.0, 24.0, 1.2}, {"CP3", 0.5, 30.0, 3.0}};
-  c.alarm_dh_limit_mm = 5.0;
-  c.alarm_significance = 0.05;
-  c.capacities = {648, 486, 60000, 5000, 16};
-  c.instrument = {"sim", "auto", 115200, ""};
-  c.lvdt.protocol = "sim";
-  c.lvdt.baud = 9600;
-  c.lvdt.address = 1;
-  c.lvdt.function = 3;
-  c.lvdt.word_order = "msw_first";
-  c.gpio = {"sim", "INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"};
-  return c;
-}
+core::config::Config small_config() { return rgbdmon_test::small_sim_config("faults"); }
 
 // The sim board's station with a hook before and after every call: a test injects its
 // fault at a chosen point of the epoch (e.g. before the station check's first RPC).
