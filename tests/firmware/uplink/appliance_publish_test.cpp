@@ -76,13 +76,26 @@ TEST(AppliancePublish, SimulatedBoardPublishesEveryEpochOverMutualTls) {
                           (dir / "run.log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir / "run.log");
 
-  // wait for the records of epochs 2 and 3 (summary + points each)
+  // wait for the records of epochs 2 and 3 (a summary and a points record each; the alarm of
+  // epoch 3 comes as well, so counting distinct messages is not enough: the run's last points
+  // record can still be on its way from the broker to the subscriber when the count is reached)
   std::vector<uplink_test::Message> got;
-  for (int i = 0; i < 250; ++i) {
+  for (int i = 0; i < 500; ++i) {
     got = b.received();
-    std::set<std::string> ids;
-    for (const auto& m : got) ids.insert(m.topic + std::to_string(m.payload.size()));
-    if (ids.size() >= 4) break;
+    std::set<std::string> have;
+    for (const auto& m : got) {
+      auto kind = core::wire::peek_kind(m.payload);
+      if (!kind.ok()) continue;
+      if (*kind == core::wire::RecordKind::Summary) {
+        core::wire::EpochSummary s;
+        if (core::wire::decode_summary(m.payload, s).ok()) have.insert("s" + s.epoch_id);
+      } else if (*kind == core::wire::RecordKind::Points) {
+        core::wire::PointsHeader h;
+        core::BoundedVector<core::wire::PointDisplacement> pts(100000);
+        if (core::wire::decode_points(m.payload, h, pts).ok()) have.insert("p" + h.epoch_id);
+      }
+    }
+    if (have.count("s2") && have.count("s3") && have.count("p2") && have.count("p3")) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::map<std::string, core::wire::EpochSummary> summaries;
