@@ -1,1 +1,1 @@
-rgbdmon_module(hal_clock)
+rgbdmon_module(hal_clock DEPS hal_device)

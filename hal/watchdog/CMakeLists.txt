@@ -1,0 +1,1 @@
+rgbdmon_module(hal_watchdog DEPS hal_device hal_clock)

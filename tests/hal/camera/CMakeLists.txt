@@ -1,0 +1,1 @@
+rgbdmon_test(hal_camera_test SOURCES camera_test.cpp LIBS hal_camera)
