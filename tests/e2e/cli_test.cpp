@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "core/io/point_cloud.hpp"
+#include "tests/hal/common/read_text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -42,12 +43,7 @@ Outcome run(const std::string& args) {
   return r;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using rgbdmon_test::read_text;
 
 void write_text(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
 

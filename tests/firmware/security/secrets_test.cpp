@@ -13,17 +13,13 @@
 #include "firmware/console/pin_file.hpp"
 #include "hal/tls/mbedtls_channel.hpp"
 #include "temp_dir.hpp"
+#include "tests/hal/common/read_text.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using rgbdmon_test::read_text;
 
 hal::tls::TlsStatus configure_with_key(const fs::path& key) {
   hal::tls::MbedtlsChannel ch;

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "broker_fixture.hpp"
+#include "tests/hal/common/read_text.hpp"
 #include "core/wire/record_codec.hpp"
 
 namespace fs = std::filesystem;
@@ -23,12 +24,7 @@ using uplink_test::Broker;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using rgbdmon_test::read_text;
 
 // dh (um, rounded as the appliance encodes) of every stored result of an epoch, by feature id
 std::map<uint32_t, int32_t> stored_dh(const fs::path& db, const std::string& epoch) {
