@@ -36,11 +36,21 @@ struct LvdtConfig {
   std::int64_t reg = 0;            // first of the two registers holding the float32
   std::string word_order;  // msw_first | lsw_first
   double scale = 1.0;      // mm per unit of the conditioner's value
+  std::int64_t warmup_ms = 0;  // after switching [gpio] sensor_power on, before reading
 };
 
 struct GpioConfig {
   std::string chip;
   std::string instrument_power, sensor_power, status_led, alarm_out, wake_in;  // line names
+};
+
+struct WatchdogConfig {  // [watchdog] the hardware watchdog
+  std::string path;          // /dev/watchdog, or "none"
+  std::int64_t timeout_s = 0;
+};
+
+struct RtcConfig {  // [rtc]
+  std::string wakealarm;  // sysfs wake alarm (/sys/class/rtc/rtc0/wakealarm), or "none"
 };
 
 struct UplinkConfig {
@@ -86,6 +96,8 @@ struct Config {
   InstrumentConfig instrument;
   LvdtConfig lvdt;
   GpioConfig gpio;
+  WatchdogConfig watchdog;
+  RtcConfig rtc;
   UplinkConfig uplink;
   ConsoleConfig console;
   CycleTimeouts cycle;

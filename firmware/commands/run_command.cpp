@@ -173,6 +173,7 @@ int run_main(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
   std::printf("rgbdmon run: board %s, data %s, console %s, every %lld s%s\n", board->c_str(), data.c_str(),
               socket.c_str(), (long long)cfg.schedule_interval_s, simulated ? " (simulated clock)" : "");
+  std::int64_t next_due_s = std::int64_t(std::time(nullptr)) + cfg.schedule_interval_s;  // for the RTC
   for (std::int64_t n = 0; !g_stop && (*epochs == 0 || n < *epochs); ++n) {
     if (n > 0) {
       server.poll_once(200);  // the console's commands run while the cycle sleeps
@@ -182,6 +183,7 @@ int run_main(int argc, char** argv) {
           std::fprintf(stderr, "rgbdmon run: uplink: %s\n", st.message().c_str());
       cycle.sleep_until_next();
     }
+    next_due_s = std::int64_t(std::time(nullptr)) + cfg.schedule_interval_s;
     print_epoch(cycle.run_epoch_now());
   }
   // what the last epoch queued leaves before the appliance stops (or powers down)
@@ -191,6 +193,11 @@ int run_main(int argc, char** argv) {
       std::fprintf(stderr, "rgbdmon run: uplink: %s (kept in the outbox)\n", st.message().c_str());
   std::printf("rgbdmon run: %lld epochs in %s (raw files in %s)\n", (long long)cycle.epochs_run(),
               db.file().c_str(), (data / "raw").c_str());
+  // A board that sleeps after the run ([rtc] wakealarm): the RTC wakes it for the next epoch.
+  if (real && cfg.rtc.wakealarm != "none") {
+    if (auto st = real->set_wake_alarm(next_due_s); !st) return error(st.message());
+    std::printf("rgbdmon run: RTC wake alarm at %lld (%s)\n", (long long)next_due_s, cfg.rtc.wakealarm.c_str());
+  }
   return 0;
 }
 

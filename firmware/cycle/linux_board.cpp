@@ -1,6 +1,9 @@
 #include "firmware/cycle/linux_board.hpp"
 
+#include <cstdio>
+
 #include "firmware/cycle/absent_line.hpp"
+#include "hal/clock/rtc_wake_alarm.hpp"
 #include "hal/gpio/gpiod_line.hpp"
 #include "hal/import/import_station.hpp"
 #include "hal/instrument/geocom_instrument.hpp"
@@ -17,6 +20,8 @@ namespace {
 
 constexpr char kNone[] = "none";
 
+bool absent(const std::string& v) { return v.empty() || v == kNone; }
+
 // The device's message with what it is for in front ("instrument: /dev/ttyUSB0: ...").
 core::Error<DeviceError> named(const char* what, const core::Error<DeviceError>& e) {
   return core::fail(e.code, std::string(what) + ": " + e.message);
@@ -27,19 +32,23 @@ core::Error<DeviceError> named(const char* what, const core::Error<DeviceError>&
 LinuxBoard::LinuxBoard(const core::config::Config& config, const fs::path& data_dir)
     : cfg_(config), store_dir_(data_dir / "incoming") {}
 
-LinuxBoard::~LinuxBoard() = default;
+LinuxBoard::~LinuxBoard() {
+  // An orderly exit disarms the watchdog (magic close); a crash never gets here.
+  if (watchdog_)
+    if (auto st = watchdog_->stop(); !st) std::fprintf(stderr, "rgbdmon: %s\n", st.message().c_str());
+}
 
-core::Result<std::unique_ptr<hal::gpio::GpioLine>, DeviceError> LinuxBoard::open_line(const std::string& key,
-                                                                                      const std::string& name) {
+core::Result<std::unique_ptr<hal::gpio::GpioLine>, DeviceError> LinuxBoard::open_line(
+    const std::string& key, const std::string& name, hal::gpio::Direction direction) {
   using Line = std::unique_ptr<hal::gpio::GpioLine>;
-  if (name == kNone) return Line(std::make_unique<AbsentLine>());
+  if (absent(name)) return Line(std::make_unique<AbsentLine>());
   const std::string what = "gpio " + key;
   if (sim_chip_) {
-    auto l = sim_chip_->line(name, hal::gpio::Direction::Output);
+    auto l = sim_chip_->line(name, direction);
     if (!l) return named(what.c_str(), l.error());
     return Line(std::make_unique<hal::simdev::SimGpioLine>(std::move(*l)));
   }
-  auto l = hal::gpio::GpiodLine::open({cfg_.gpio.chip, name, hal::gpio::Direction::Output, false, "rgbdmon"});
+  auto l = hal::gpio::GpiodLine::open({cfg_.gpio.chip, name, direction, false, "rgbdmon"});
   if (!l) return named(what.c_str(), l.error());
   return Line(std::make_unique<hal::gpio::GpiodLine>(std::move(*l)));
 }
@@ -49,6 +58,12 @@ core::Status<DeviceError> LinuxBoard::start() {
   const auto& lv = cfg_.lvdt;
   if (ins.protocol == "sim" || lv.protocol == "sim")
     return core::fail(DeviceError::BadConfig, "[instrument]/[lvdt] protocol = sim needs the sim board (--board sim)");
+
+  if (!absent(cfg_.watchdog.path)) {  // first: it guards the rest of the start-up too
+    watchdog_ = std::make_unique<hal::watchdog::LinuxWatchdog>(cfg_.watchdog.path);
+    if (auto st = watchdog_->start(std::chrono::seconds(cfg_.watchdog.timeout_s)); !st) return st.error();
+    clock_.attach(*watchdog_, hal::clock::Duration(watchdog_->timeout()) / 4);
+  }
 
   fs::path watch;
   if (ins.protocol == "geocom") {
@@ -81,20 +96,32 @@ core::Status<DeviceError> LinuxBoard::start() {
     lvdt_ = std::make_unique<hal::sensor::AsciiLvdt>(*lvdt_port_, clock_, ac);
   }
 
-  if (cfg_.gpio.chip == "sim") {
+  const auto& g = cfg_.gpio;
+  if (g.chip == "sim") {
     std::vector<std::string> names;
-    for (const auto* n : {&cfg_.gpio.instrument_power, &cfg_.gpio.alarm_out})
-      if (*n != kNone) names.push_back(*n);
+    for (const auto* n : {&g.instrument_power, &g.sensor_power, &g.status_led, &g.alarm_out, &g.wake_in})
+      if (!absent(*n)) names.push_back(*n);
     sim_chip_.emplace(std::move(names));
   }
-  auto power = open_line("instrument_power", cfg_.gpio.instrument_power);
+  auto power = open_line("instrument_power", g.instrument_power, hal::gpio::Direction::Output);
   if (!power) return power.error();
   power_ = std::move(*power);
   if (auto st = power_->set(false); !st) return named("gpio instrument_power", st.error());
-  if (cfg_.gpio.alarm_out != kNone) {
-    auto alarm = open_line("alarm_out", cfg_.gpio.alarm_out);
-    if (!alarm) return alarm.error();
-    alarm_ = std::move(*alarm);
+  struct Optional {  // lines the cycle does without when the board has none
+    const char* key;
+    const std::string& name;
+    hal::gpio::Direction direction;
+    std::unique_ptr<hal::gpio::GpioLine>& line;
+  };
+  using hal::gpio::Direction;
+  for (const Optional& o : {Optional{"alarm_out", g.alarm_out, Direction::Output, alarm_},
+                            Optional{"sensor_power", g.sensor_power, Direction::Output, sensor_power_},
+                            Optional{"status_led", g.status_led, Direction::Output, status_led_},
+                            Optional{"wake_in", g.wake_in, Direction::Input, wake_in_}}) {
+    if (absent(o.name)) continue;
+    auto line = open_line(o.key, o.name, o.direction);
+    if (!line) return line.error();
+    o.line = std::move(*line);
   }
 
   hal::import::ImportConfig ic;
@@ -111,10 +138,19 @@ CycleDevices LinuxBoard::devices() {
   d.lvdt = lvdt_.get();
   d.instrument_power = power_.get();
   d.alarm_out = alarm_.get();
+  d.sensor_power = sensor_power_.get();
+  d.status_led = status_led_.get();
+  d.wake_in = wake_in_.get();
+  d.watchdog = watchdog_.get();
   d.importer = importer_.get();
   d.schedule_clock = &clock_;
   d.step_clock = &clock_;
   return d;
+}
+
+core::Status<DeviceError> LinuxBoard::set_wake_alarm(std::int64_t unix_seconds) {
+  if (absent(cfg_.rtc.wakealarm)) return {};
+  return hal::clock::RtcWakeAlarm(cfg_.rtc.wakealarm).set(unix_seconds);
 }
 
 }  // namespace firmware::cycle
