@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/common/deadline_watch.hpp"
 #include "core/common/strings.hpp"
 #include "core/matching/consistency_filter.hpp"
 #include "core/matching/feature_detector.hpp"
@@ -69,6 +70,10 @@ Status<MatchError> check_input(const cv::Mat& grey, const cv::Mat& mask, int max
                                                 grey.cols, grey.rows, mask.cols, mask.rows, mask.type()));
   return {};
 }
+
+Status<MatchError> time_limit(const Deadline& d, const char* after) {
+  return fail(MatchError::TimeLimit, strprintf("time limit %lld ms reached after %s", d.limit_ms(), after));
+}
 }  // namespace
 
 Status<MatchError> ImageMatcher::prepare_reference(const cv::Mat& grey, const cv::Mat& mask) {
@@ -83,7 +88,7 @@ Status<MatchError> ImageMatcher::prepare_reference(const cv::Mat& grey, const cv
 }
 
 Status<MatchError> ImageMatcher::match(const cv::Mat& grey, const cv::Mat& mask,
-                                       BoundedVector<Match>& out, MatchStats& stats) {
+                                       BoundedVector<Match>& out, MatchStats& stats, const Deadline& deadline) {
   State& s = *s_;
   out.clear();
   stats = MatchStats{};
@@ -95,28 +100,37 @@ Status<MatchError> ImageMatcher::match(const cv::Mat& grey, const cv::Mat& mask,
   stats.ref_features = int(s.ref_kp.size());
   if (auto st = s.detector.detect(grey, mask, s.pool, s.cur_kp, s.cur_desc); !st) return st;
   stats.cur_features = int(s.cur_kp.size());
+  if (deadline.expired()) return time_limit(deadline, "detection");
   if (auto st = s.matcher.match(s.ref_kp, s.ref_desc, s.cur_kp, s.cur_desc, s.pool, s.candidates); !st)
     return st;
   stats.candidates = int(s.candidates.size());
   s.consistency.apply(s.candidates);
   stats.after_consistency = int(s.candidates.size());
+  if (deadline.expired()) return time_limit(deadline, "descriptor matching");
   if (auto st = s.refiner.set_current(grey, s.pool); !st) return st;
+  if (deadline.expired()) return time_limit(deadline, "the interpolation of the current image");
 
   // Refinement: the initial guess is the matched keypoint moved by the reference's rounding.
   const size_t n = s.candidates.size();
   if (!s.results.try_resize(n) || !s.accepted.try_resize(n))
     return fail(MatchError::CapacityExceeded, strprintf("%zu matches exceed the capacity", n));
   const double zncc_min = cfg_.min_zncc;
+  DeadlineWatch watch(deadline);
   auto body = [&](int thread, size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
+    size_t i = b;
+    for (; i < e && !watch.stop(i - b); ++i) {
       const Candidate& c = s.candidates[i];
       const double u0 = double(c.cur_pt.x) - c.ref_pt.x, v0 = double(c.cur_pt.y) - c.ref_pt.y;
       Refinement& r = s.results[i];
       s.accepted[i] = s.refiner.refine(c.ref, u0, v0, thread, r) && r.zncc >= zncc_min &&
                       std::hypot(r.u - u0, r.v - v0) <= kMaxRefinementMovePx;
     }
+    watch.finished(i - b);
   };
   s.pool.run(n, body);
+  if (watch.stopped())
+    return fail(MatchError::TimeLimit, strprintf("time limit %lld ms reached in refinement after %zu of %zu features",
+                                                 deadline.limit_ms(), watch.done(), n));
 
   for (size_t i = 0; i < n; ++i) {
     if (!s.accepted[i]) continue;

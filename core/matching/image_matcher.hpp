@@ -7,6 +7,7 @@
 //   (keeps a genuinely bending structure, unlike a global homography) -> sub-pixel
 //   refinement of every match by inverse-compositional Gauss-Newton with an affine subset
 //   and the ZNSSD criterion (robust to illumination gain/offset).
+#include "core/common/deadline.hpp"
 #include "core/matching/matching.hpp"
 #include "core/matching/worker_pool.hpp"
 
@@ -22,9 +23,10 @@ class ImageMatcher {
   bool has_reference() const;
 
   // Matches the current image against the prepared reference; `out` is reserved to
-  // cfg.max_features and cleared first.
+  // cfg.max_features and cleared first. Past the deadline (checked between the stages and
+  // every 64 refinements) it stops with MatchError::TimeLimit naming the stage.
   Status<MatchError> match(const cv::Mat& grey, const cv::Mat& mask, BoundedVector<Match>& out,
-                           MatchStats& stats);
+                           MatchStats& stats, const Deadline& deadline = {});
 
   const MatcherConfig& config() const { return cfg_; }
   // The prepared reference features: their count and integer subset centres (the positions

@@ -10,6 +10,7 @@ const char* to_string(MatchError e) {
     case MatchError::NoFeatures: return "no features";
     case MatchError::NoMatches: return "no matches";
     case MatchError::OpenCv: return "OpenCV error";
+    case MatchError::TimeLimit: return "time limit";
   }
   return "?";
 }

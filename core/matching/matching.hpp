@@ -17,6 +17,7 @@ enum class MatchError {
   NoFeatures,        // detector found nothing
   NoMatches,         // nothing survived matching / rejection
   OpenCv,            // an OpenCV exception, message carries its text
+  TimeLimit,         // the caller's deadline passed (core/common/deadline.hpp)
 };
 const char* to_string(MatchError e);
 
