@@ -65,6 +65,9 @@ void Storage::close() {
 }
 
 StorageStatus Storage::sql_error(const char* what) {
+  if (db_ && sqlite3_errcode(db_) == SQLITE_INTERRUPT && deadline_ && deadline_->expired())
+    return fail(StorageError::TimeLimit, strprintf("%s: %s: time limit %lld ms reached (statement interrupted)",
+                                                   file_.c_str(), what, deadline_->limit_ms()));
   return fail(StorageError::Sql, strprintf("%s: %s: %s", file_.c_str(), what, db_ ? sqlite3_errmsg(db_) : "closed"));
 }
 
@@ -79,6 +82,16 @@ StorageStatus Storage::done(SqliteStatement& s, const char* what) {
   s.reset();
   if (rc != SQLITE_DONE) return sql_error(what);
   return {};
+}
+
+void Storage::set_deadline(const core::Deadline* deadline) {
+  deadline_ = deadline;
+  if (db_) sqlite3_progress_handler(db_, deadline ? 100 : 0, deadline ? &Storage::progress : nullptr, this);
+}
+
+int Storage::progress(void* storage) {
+  const auto* d = static_cast<const Storage*>(storage)->deadline_;
+  return d && d->expired() ? 1 : 0;
 }
 
 StorageStatus Storage::open(const std::filesystem::path& db_file) {

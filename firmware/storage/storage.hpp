@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/deadline.hpp"
 #include "firmware/storage/records.hpp"
 #include "firmware/storage/sqlite_statement.hpp"
 #include "firmware/storage/storage_error.hpp"
@@ -46,6 +47,10 @@ class Storage {
   StorageStatus begin();   // BEGIN IMMEDIATE
   StorageStatus commit();  // a failed COMMIT rolls back
   void rollback();
+  // Once *deadline has passed, statements are interrupted (SQLite's progress handler, every
+  // 100 virtual-machine instructions) and fail with StorageError::TimeLimit; the caller rolls
+  // its transaction back. nullptr = no limit. *deadline must outlive the setting.
+  void set_deadline(const core::Deadline* deadline);
 
   // All rows of one epoch in one transaction, or in a savepoint inside begin()..commit()
   // (replaces rows of the same feature ids).
@@ -69,9 +74,11 @@ class Storage {
   StorageStatus exec(const char* sql, const char* what);
   StorageStatus sql_error(const char* what);
   StorageStatus done(SqliteStatement& s, const char* what);
+  static int progress(void* storage);  // SQLite's progress handler: nonzero = interrupt
 
   sqlite3* db_ = nullptr;
   std::filesystem::path file_;
+  const core::Deadline* deadline_ = nullptr;
   SqliteStatement add_epoch_, update_epoch_, get_epoch_, recent_epochs_, count_epochs_;
   SqliteStatement add_result_, largest_results_, count_results_;
   SqliteStatement add_event_, recent_events_;

@@ -11,6 +11,7 @@ const char* to_string(StorageError e) {
     case StorageError::Io: return "io";
     case StorageError::Quota: return "quota";
     case StorageError::Capacity: return "capacity";
+    case StorageError::TimeLimit: return "time limit";
   }
   return "?";
 }

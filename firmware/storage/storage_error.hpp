@@ -13,6 +13,7 @@ enum class StorageError {
   Io,        // a file could not be written, synced, renamed or removed
   Quota,     // a file does not fit the raw quota even after evicting every other epoch
   Capacity,  // more epochs in the ring than the capacity reserved at start-up
+  TimeLimit, // the caller's deadline passed (a statement interrupted, a copy stopped)
 };
 const char* to_string(StorageError e);
 
