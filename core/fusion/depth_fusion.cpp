@@ -112,19 +112,31 @@ void DepthFusion::mark_roi(size_t kept) {
   cv::dilate(tmp_, roi_, cv::Mat(), anchor, iterations);
 }
 
-Result<DepthSample, FusionError> DepthFusion::sample(double u, double v) const {
-  if (roi_.empty())
-    return fail(FusionError::NoCoverage, strprintf("pixel (%.2f, %.2f): no scan covers the image", u, v));
-  if (!camera_.inside(geometry::Pixel{u, v}))
-    return fail(FusionError::NoCoverage, strprintf("pixel (%.2f, %.2f) is outside the image", u, v));
-  if (!roi_.at<uint8_t>(int(std::floor(v + 0.5)), int(std::floor(u + 0.5))))
-    return fail(FusionError::NoCoverage, strprintf("pixel (%.2f, %.2f) is not covered by the scan", u, v));
-  Neighbourhood nb;
+DepthFusion::Outcome DepthFusion::locate(double u, double v, Neighbourhood& nb, DepthSample& out) const {
+  if (roi_.empty()) return Outcome::NoScan;
+  if (!camera_.inside(geometry::Pixel{u, v})) return Outcome::Outside;
+  if (!roi_.at<uint8_t>(int(std::floor(v + 0.5)), int(std::floor(u + 0.5)))) return Outcome::NotCovered;
   nb.gather(grid_, u, v, cfg_.radius_px);
   nb.split(cfg_.edge_gap_m, cfg_.min_points);
+  return solve(nb, u, v, out);
+}
+
+bool DepthFusion::try_sample(double u, double v, DepthSample& out) const {
+  Neighbourhood nb;
+  return locate(u, v, nb, out) == Outcome::Ok;
+}
+
+Result<DepthSample, FusionError> DepthFusion::sample(double u, double v) const {
+  Neighbourhood nb;
   DepthSample out;
-  switch (solve(nb, u, v, out)) {
+  switch (locate(u, v, nb, out)) {
     case Outcome::Ok: return out;
+    case Outcome::NoScan:
+      return fail(FusionError::NoCoverage, strprintf("pixel (%.2f, %.2f): no scan covers the image", u, v));
+    case Outcome::Outside:
+      return fail(FusionError::NoCoverage, strprintf("pixel (%.2f, %.2f) is outside the image", u, v));
+    case Outcome::NotCovered:
+      return fail(FusionError::NoCoverage, strprintf("pixel (%.2f, %.2f) is not covered by the scan", u, v));
     case Outcome::NoSurface:
       return fail(FusionError::TooFewPoints,
                   strprintf("pixel (%.2f, %.2f): no surface of %d or more of the %d scan points within %.1f px",

@@ -70,6 +70,9 @@ class DepthFusion {
 
   // D and the local plane at sub-pixel (u, v).
   Result<DepthSample, FusionError> sample(double u, double v) const;
+  // The same without the message of a failure (false where sample() fails): the per-epoch
+  // path, where a rejected location must cost no heap allocation.
+  bool try_sample(double u, double v, DepthSample& out) const;
 
   // Dense D raster (CV_32F, image size, NaN outside the ROI) and ROI (CV_8U, 255 inside).
   // The returned ROI is roi() less the pixels where no surface could be chosen (depth edges).
@@ -83,7 +86,9 @@ class DepthFusion {
   double point_spacing_px() const { return spacing_px_; }
 
  private:
-  enum class Outcome { Ok, NoSurface, NotEnclosed, NoPlane, EdgeOn };
+  enum class Outcome { Ok, NoScan, Outside, NotCovered, NoSurface, NotEnclosed, NoPlane, EdgeOn };
+  // sample() without building messages: the checks, then nb gathered and split, then solve().
+  Outcome locate(double u, double v, Neighbourhood& nb, DepthSample& out) const;
   // sample() on a gathered and split neighbourhood, without building messages.
   Outcome solve(const Neighbourhood& nb, double u, double v, DepthSample& out) const;
   void mark_roi(size_t kept);

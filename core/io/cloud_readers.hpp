@@ -11,10 +11,22 @@
 
 namespace core::io {
 
-IoStatus read_ply(const std::filesystem::path& file, std::string_view data, PointCloud& out);
-IoStatus read_pts(const std::filesystem::path& file, std::string_view data, PointCloud& out);
-IoStatus read_ptx(const std::filesystem::path& file, std::string_view data, PointCloud& out);
-IoStatus read_xyz(const std::filesystem::path& file, std::string_view data, PointCloud& out);
+// The file a reader names in its messages: a std::filesystem::path or, on the per-epoch
+// path where building a path object would allocate, a C string (core::PathBuffer::c_str()).
+class FileName {
+ public:
+  FileName(const char* s) : s_(s) {}
+  FileName(const std::filesystem::path& p) : s_(p.c_str()) {}
+  const char* c_str() const { return s_; }
+
+ private:
+  const char* s_;
+};
+
+IoStatus read_ply(FileName file, std::string_view data, PointCloud& out);
+IoStatus read_pts(FileName file, std::string_view data, PointCloud& out);
+IoStatus read_ptx(FileName file, std::string_view data, PointCloud& out);
+IoStatus read_xyz(FileName file, std::string_view data, PointCloud& out);
 
 // Stores the world point (x, y, z) as a float offset from out.origin (the difference is
 // formed in double); false when the reserved capacity is full.
@@ -25,12 +37,12 @@ inline bool push_world(PointCloud& out, double x, double y, double z) {
 }
 
 // "<file>:<line>: <what>" for ascii formats.
-inline Error<IoError> line_error(IoError code, const std::filesystem::path& file, size_t line,
+inline Error<IoError> line_error(IoError code, FileName file, size_t line,
                                  const std::string& what) {
   return fail(code, strprintf("%s:%zu: %s", file.c_str(), line, what.c_str()));
 }
 
-inline Error<IoError> capacity_error(const std::filesystem::path& file, size_t line,
+inline Error<IoError> capacity_error(FileName file, size_t line,
                                      const PointCloud& out) {
   return line_error(
       IoError::CapacityExceeded, file, line,

@@ -11,6 +11,8 @@
 
 namespace core::io {
 
+inline constexpr const char* kEpochFormat = "rgbd-epoch/1";  // epoch.json's "format"
+
 struct SensorReading {
   std::string id;
   std::string kind;                        // "lvdt", ...

@@ -18,6 +18,7 @@ class GreyImageReader {
   // Decodes `file` into `out` (CV_8U). A missing file is NotFound, a file that does not
   // decode is Decode; both name the file.
   IoStatus read(const std::filesystem::path& file, cv::Mat& out);
+  IoStatus read(const char* file, cv::Mat& out);  // no path object: per epoch
 
  private:
   MappedFile bytes_;

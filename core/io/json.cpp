@@ -52,22 +52,41 @@ const std::string& JsonValue::as_string() const {
 }
 
 const JsonValue* JsonValue::find(std::string_view key) const {
-  for (size_t i = 0; i < keys_.size(); ++i)
+  if (!is_object()) return nullptr;
+  for (size_t i = 0; i < count_; ++i)
     if (keys_[i] == key) return &children_[i];
   return nullptr;
 }
 
+void JsonValue::reset(Type t) {
+  type_ = t;
+  bool_ = false;
+  number_ = 0;
+  string_.clear();
+  count_ = 0;
+  line_ = column_ = 0;
+}
+
+JsonValue& JsonValue::next_slot(std::string** key) {
+  if (count_ == children_.size()) children_.emplace_back();
+  if (key) {
+    if (keys_.size() == count_) keys_.emplace_back();
+    *key = &keys_[count_];
+  }
+  return children_[count_++];
+}
+
 JsonValue& JsonValue::push_back(JsonValue v) {
   assert(is_array());
-  children_.push_back(std::move(v));
-  return children_.back();
+  return next_slot(nullptr) = std::move(v);
 }
 
 JsonValue& JsonValue::set(std::string key, JsonValue v) {
   assert(is_object());
-  keys_.push_back(std::move(key));
-  children_.push_back(std::move(v));
-  return children_.back();
+  std::string* k = nullptr;
+  JsonValue& slot = next_slot(&k);
+  *k = std::move(key);
+  return slot = std::move(v);
 }
 
 const char* JsonValue::type_name(Type t) {
@@ -82,16 +101,16 @@ const char* JsonValue::type_name(Type t) {
   return "?";
 }
 
-namespace {
+namespace detail {
 
-// Recursive-descent parser over a string_view; the first error stops it.
-class Parser {
+// Recursive-descent parser over a string_view into a JsonValue whose storage it reuses; the
+// first error stops it.
+class JsonTextParser {
  public:
-  Parser(std::string_view text, std::string_view source, int max_depth)
+  JsonTextParser(std::string_view text, std::string_view source, int max_depth)
       : s_(text), source_(source), max_depth_(max_depth) {}
 
-  IoResult<JsonValue> run() {
-    JsonValue root;
+  IoStatus run(JsonValue& root) {
     skip_ws();
     if (!value(root, 0)) return fail(IoError::Parse, error_);
     skip_ws();
@@ -99,7 +118,7 @@ class Parser {
       error("unexpected text after the JSON value");
       return fail(IoError::Parse, error_);
     }
-    return root;
+    return {};
   }
 
  private:
@@ -139,18 +158,17 @@ class Parser {
     if (pos_ >= s_.size()) return error("unexpected end of input, expected a value");
     const int line = line_, col = static_cast<int>(pos_ - line_start_) + 1;
     bool ok = false;
+    using Type = JsonValue::Type;
     switch (s_[pos_]) {
       case '{': ok = object(out, depth + 1); break;
       case '[': ok = array(out, depth + 1); break;
-      case '"': {
-        std::string str;
-        ok = string(str);
-        out = JsonValue::string(std::move(str));
+      case '"':
+        out.reset(Type::String);
+        ok = string(out.string_);
         break;
-      }
-      case 't': ok = literal("true"), out = JsonValue::boolean(true); break;
-      case 'f': ok = literal("false"), out = JsonValue::boolean(false); break;
-      case 'n': ok = literal("null"), out = JsonValue::null(); break;
+      case 't': out.reset(Type::Bool), out.bool_ = true, ok = literal("true"); break;
+      case 'f': out.reset(Type::Bool), ok = literal("false"); break;
+      case 'n': out.reset(Type::Null), ok = literal("null"); break;
       default: ok = number(out); break;
     }
     out.set_position(line, col);
@@ -159,22 +177,22 @@ class Parser {
 
   bool object(JsonValue& out, int depth) {
     if (depth > max_depth_) return error("nesting too deep");
-    out = JsonValue::object();
+    out.reset(JsonValue::Type::Object);
     ++pos_;  // '{'
     skip_ws();
     if (pos_ < s_.size() && s_[pos_] == '}') return ++pos_, true;
     for (;;) {
       skip_ws();
       if (pos_ >= s_.size() || s_[pos_] != '"') return error("expected a string key");
-      std::string key;
-      if (!string(key)) return false;
+      std::string* key = nullptr;
+      JsonValue& v = out.next_slot(&key);
+      key->clear();
+      if (!string(*key)) return false;
       skip_ws();
       if (pos_ >= s_.size() || s_[pos_] != ':') return error("expected ':' after the key");
       ++pos_;
       skip_ws();
-      JsonValue v;
       if (!value(v, depth)) return false;
-      out.set(std::move(key), std::move(v));
       skip_ws();
       if (pos_ < s_.size() && s_[pos_] == ',') {
         ++pos_;
@@ -187,15 +205,13 @@ class Parser {
 
   bool array(JsonValue& out, int depth) {
     if (depth > max_depth_) return error("nesting too deep");
-    out = JsonValue::array();
+    out.reset(JsonValue::Type::Array);
     ++pos_;  // '['
     skip_ws();
     if (pos_ < s_.size() && s_[pos_] == ']') return ++pos_, true;
     for (;;) {
       skip_ws();
-      JsonValue v;
-      if (!value(v, depth)) return false;
-      out.push_back(std::move(v));
+      if (!value(out.next_slot(nullptr), depth)) return false;
       skip_ws();
       if (pos_ < s_.size() && s_[pos_] == ',') {
         ++pos_;
@@ -349,7 +365,8 @@ class Parser {
       pos_ = start;
       return error("number out of range");
     }
-    out = JsonValue::number(d);
+    out.reset(JsonValue::Type::Number);
+    out.number_ = d;
     return true;
   }
 
@@ -362,10 +379,16 @@ class Parser {
   std::string error_;
 };
 
-}  // namespace
+}  // namespace detail
 
 IoResult<JsonValue> JsonParser::parse(std::string_view text, std::string_view source) const {
-  return Parser(text, source, max_depth_).run();
+  JsonValue root;
+  if (auto st = parse_into(text, source, root); !st) return st.error();
+  return root;
+}
+
+IoStatus JsonParser::parse_into(std::string_view text, std::string_view source, JsonValue& root) const {
+  return detail::JsonTextParser(text, source, max_depth_).run(root);
 }
 
 IoResult<JsonValue> JsonParser::parse_file(const std::filesystem::path& file) const {

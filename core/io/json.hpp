@@ -6,6 +6,9 @@
 // syntax error is IoError::Parse with "<source>:<line>:<column>: <what>". Every value keeps
 // the line and column where it started, for messages about its content. Duplicate object
 // keys: the first one wins in find().
+// JsonParser::parse_into re-parses into an existing value and reuses the storage of its
+// strings and children: the per-epoch reader of epoch.json makes no heap allocation once its
+// tree has held a document as large as the current one.
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -14,6 +17,10 @@
 #include "core/io/io_error.hpp"
 
 namespace core::io {
+
+namespace detail {
+class JsonTextParser;
+}
 
 class JsonValue {
  public:
@@ -41,7 +48,7 @@ class JsonValue {
   const std::string& as_string() const;
 
   // Array elements, or object values (in document order); empty for scalars.
-  size_t size() const { return children_.size(); }
+  size_t size() const { return count_; }
   const JsonValue& operator[](size_t i) const { return children_[i]; }
   // Object keys, parallel to the values; empty for arrays and scalars.
   const std::string& key(size_t i) const { return keys_[i]; }
@@ -60,12 +67,20 @@ class JsonValue {
   static const char* type_name(Type t);
 
  private:
+  friend class detail::JsonTextParser;
+  // Becomes an empty value of type t, keeping the storage of its string and children.
+  void reset(Type t);
+  // The next child (a slot kept from an earlier parse when there is one) and, for an
+  // object, its key slot.
+  JsonValue& next_slot(std::string** key);
+
   Type type_ = Type::Null;
   bool bool_ = false;
   double number_ = 0;
   std::string string_;
   std::vector<std::string> keys_;
-  std::vector<JsonValue> children_;
+  std::vector<JsonValue> children_;  // [0, count_) in use, the rest kept for reuse
+  size_t count_ = 0;
   int line_ = 0, column_ = 0;
 };
 
@@ -75,6 +90,9 @@ class JsonParser {
   // Parses one JSON text (surrounding whitespace allowed, nothing else). `source` names the
   // text in error messages (usually the file path).
   IoResult<JsonValue> parse(std::string_view text, std::string_view source) const;
+  // The same into root, reusing its storage (no allocation while the text's document is no
+  // larger than root's largest so far); on an error root holds a part of the document.
+  IoStatus parse_into(std::string_view text, std::string_view source, JsonValue& root) const;
   // Reads and parses a whole file (NotFound / Unreadable naming the path, or Parse).
   IoResult<JsonValue> parse_file(const std::filesystem::path& file) const;
 

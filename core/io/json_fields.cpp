@@ -1,14 +1,25 @@
 #include "core/io/json_fields.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 
 #include "core/common/strings.hpp"
 
 namespace core::io {
 
 JsonFields::JsonFields(const JsonValue& root, const std::filesystem::path& file)
-    : st_(std::make_shared<State>()), node_(&root) {
-  st_->file = file;
+    : owner_(std::make_shared<State>()), st_(owner_.get()), node_(&root) {
+  st_->file = file.string();
+}
+
+JsonFields::JsonFields(const JsonValue& root, State& state, std::string_view file) : st_(&state), node_(&root) {
+  state.file.assign(file);
+  state.failed = false;
+}
+
+void JsonFields::KeyPath::fit(int written) {
+  if (written >= int(sizeof text)) std::memcpy(text + sizeof text - 4, "...", 4);
 }
 
 IoStatus JsonFields::status() const {
@@ -22,12 +33,10 @@ void JsonFields::record(IoError code, std::string message) const {
   st_->error = fail(code, std::move(message));
 }
 
-std::string JsonFields::path_of(std::string_view key) const {
-  std::string p = path_;
-  if (!key.empty()) {
-    if (!p.empty()) p += '.';
-    p += key;
-  }
+JsonFields::KeyPath JsonFields::child_path(std::string_view key) const {
+  KeyPath p;
+  p.fit(std::snprintf(p.text, sizeof p.text, "%s%s%.*s", path_.text, path_.text[0] && !key.empty() ? "." : "",
+                      int(key.size()), key.data()));
   return p;
 }
 
@@ -35,7 +44,7 @@ void JsonFields::bad_value(std::string_view key, const std::string& what, IoErro
   const JsonValue* v = key.empty() ? node_ : find(key);
   const int line = v ? v->line() : 0;
   std::string msg =
-      strprintf("%s: key \"%s\" %s", st_->file.c_str(), path_of(key).c_str(), what.c_str());
+      strprintf("%s: key \"%s\" %s", st_->file.c_str(), child_path(key).text, what.c_str());
   if (line > 0) msg += strprintf(" (line %d)", line);
   record(code, std::move(msg));
 }
@@ -53,9 +62,10 @@ const JsonValue* JsonFields::require(std::string_view key, JsonValue::Type type)
   if (!ok() || !node_) return nullptr;
   const JsonValue* v = find(key);
   if (!v) {
-    record(IoError::MissingKey,
-           strprintf("%s: missing key \"%s\" (%s)", st_->file.filename().c_str(),
-                     path_of(key).c_str(), st_->file.c_str()));
+    const std::string_view file = st_->file;
+    const std::string_view name = file.substr(file.rfind('/') + 1);  // npos + 1: all of it
+    record(IoError::MissingKey, strprintf("%.*s: missing key \"%s\" (%s)", int(name.size()), name.data(),
+                                          child_path(key).text, st_->file.c_str()));
     return nullptr;
   }
   if (v->type() != type) {
@@ -67,20 +77,20 @@ const JsonValue* JsonFields::require(std::string_view key, JsonValue::Type type)
 
 JsonFields JsonFields::object(std::string_view key) const {
   const JsonValue* v = require(key, JsonValue::Type::Object);
-  return JsonFields(st_, v, path_of(key));
+  return JsonFields(*this, v, child_path(key));
 }
 
 JsonFields JsonFields::array(std::string_view key) const {
   const JsonValue* v = require(key, JsonValue::Type::Array);
-  return JsonFields(st_, v, path_of(key));
+  return JsonFields(*this, v, child_path(key));
 }
 
 JsonFields JsonFields::element(size_t i) const {
-  std::string p = strprintf("%s[%zu]", path_.c_str(), i);
-  if (!ok() || !node_ || !node_->is_array() || i >= node_->size())
-    return JsonFields(st_, nullptr, std::move(p));
+  KeyPath p;
+  p.fit(std::snprintf(p.text, sizeof p.text, "%s[%zu]", path_.text, i));
+  if (!ok() || !node_ || !node_->is_array() || i >= node_->size()) return JsonFields(*this, nullptr, p);
   const JsonValue* v = &(*node_)[i];
-  JsonFields view(st_, v, std::move(p));
+  JsonFields view(*this, v, p);
   if (!v->is_object()) {
     view.bad_value("", "must be an object");
     view.node_ = nullptr;
@@ -88,9 +98,11 @@ JsonFields JsonFields::element(size_t i) const {
   return view;
 }
 
-std::string JsonFields::string(std::string_view key) const {
+std::string JsonFields::string(std::string_view key) const { return std::string(text(key)); }
+
+std::string_view JsonFields::text(std::string_view key) const {
   const JsonValue* v = require(key, JsonValue::Type::String);
-  return v ? v->as_string() : std::string();
+  return v ? std::string_view(v->as_string()) : std::string_view();
 }
 
 double JsonFields::number(std::string_view key) const {

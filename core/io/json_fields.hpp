@@ -11,8 +11,11 @@
 //     -> /data/e1/epoch.json: key "camera.fx" must be a number (line 9)
 //
 // Views (object(), element()) share the error state of the document they come from and
-// must not outlive the JsonValue they look at. Keys are direct members; paths in messages
-// are dotted ("camera.offset.d3d_m", "sensors[2].reading_mm").
+// must not outlive the JsonValue they look at (nor the State given to the document). Keys
+// are direct members; paths in messages are dotted ("camera.offset.d3d_m",
+// "sensors[2].reading_mm", kept in the view up to 63 characters).
+// Looking fields up allocates nothing (messages are built when an error is recorded); a
+// reader on the per-epoch path also keeps the State, so the document allocates nothing.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -25,7 +28,16 @@ namespace core::io {
 
 class JsonFields {
  public:
+  // The error state of a document and its views.
+  struct State {
+    std::string file;  // named in messages
+    bool failed = false;
+    Error<IoError> error;
+  };
+
   JsonFields(const JsonValue& root, const std::filesystem::path& file);
+  // With the caller's state (reset here, its storage reused): no allocation.
+  JsonFields(const JsonValue& root, State& state, std::string_view file);
 
   // Required object member (a view), or an empty view after recording the error.
   JsonFields object(std::string_view key) const;
@@ -42,6 +54,8 @@ class JsonFields {
   bool has(std::string_view key) const;
 
   std::string string(std::string_view key) const;
+  // The same as a view of the document's string (empty after an error).
+  std::string_view text(std::string_view key) const;
   double number(std::string_view key) const;                          // finite
   double positive(std::string_view key) const;                        // finite and > 0
   int positive_int(std::string_view key) const;                       // integral, > 0
@@ -58,25 +72,26 @@ class JsonFields {
 
   bool ok() const { return !st_->failed; }
   IoStatus status() const;
-  const std::filesystem::path& file() const { return st_->file; }
+  const std::string& file() const { return st_->file; }
 
  private:
-  struct State {
-    std::filesystem::path file;
-    bool failed = false;
-    Error<IoError> error;
+  // The dotted path of a view (truncated beyond its capacity).
+  struct KeyPath {
+    char text[64] = "";
+    void fit(int written);  // after snprintf into text: a truncated path ends in "..."
   };
-  JsonFields(std::shared_ptr<State> st, const JsonValue* node, std::string path)
-      : st_(std::move(st)), node_(node), path_(std::move(path)) {}
+  JsonFields(const JsonFields& parent, const JsonValue* node, const KeyPath& path)
+      : owner_(parent.owner_), st_(parent.st_), node_(node), path_(path) {}
 
-  std::string path_of(std::string_view key) const;
+  KeyPath child_path(std::string_view key) const;
   // The member `key` of the required type; nullptr after recording an error.
   const JsonValue* require(std::string_view key, JsonValue::Type type) const;
   void record(IoError code, std::string message) const;
 
-  std::shared_ptr<State> st_;
+  std::shared_ptr<State> owner_;  // the state of a document made from a path, else null
+  State* st_;
   const JsonValue* node_ = nullptr;  // nullptr: an empty view after an error
-  std::string path_;
+  KeyPath path_;
 };
 
 }  // namespace core::io

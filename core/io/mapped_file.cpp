@@ -22,23 +22,25 @@ void MappedFile::close() {
   size_ = 0;
 }
 
-IoStatus MappedFile::open(const std::filesystem::path& file) {
+IoStatus MappedFile::open(const std::filesystem::path& file) { return open(file.c_str()); }
+
+IoStatus MappedFile::open(const char* file) {
   close();
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(file, O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
     return fail(err == ENOENT ? IoError::NotFound : IoError::Unreadable,
-                strprintf("%s: cannot open: %s", file.c_str(), std::strerror(err)));
+                strprintf("%s: cannot open: %s", file, std::strerror(err)));
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {  // EOVERFLOW: > 2 GiB with a 32-bit off_t (armhf)
     const int err = errno;
     ::close(fd);
-    return fail(IoError::Unreadable, strprintf("%s: cannot stat: %s", file.c_str(), std::strerror(err)));
+    return fail(IoError::Unreadable, strprintf("%s: cannot stat: %s", file, std::strerror(err)));
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return fail(IoError::Unreadable, strprintf("%s: not a regular file", file.c_str()));
+    return fail(IoError::Unreadable, strprintf("%s: not a regular file", file));
   }
   // 64-bit off_t, 32-bit size_t (armhf with large-file support): fail rather than map a
   // truncated length.
@@ -46,7 +48,7 @@ IoStatus MappedFile::open(const std::filesystem::path& file) {
     if (st.st_size > static_cast<decltype(st.st_size)>(std::numeric_limits<size_t>::max())) {
       ::close(fd);
       return fail(IoError::Unreadable,
-                  strprintf("%s: %jd bytes do not fit this target's address space", file.c_str(),
+                  strprintf("%s: %jd bytes do not fit this target's address space", file,
                             static_cast<std::intmax_t>(st.st_size)));
     }
   }
@@ -60,7 +62,7 @@ IoStatus MappedFile::open(const std::filesystem::path& file) {
       const int err = errno;
       ::close(fd);
       return fail(IoError::Unreadable,
-                  strprintf("%s: cannot map: %s", file.c_str(), std::strerror(err)));
+                  strprintf("%s: cannot map: %s", file, std::strerror(err)));
     }
     data_ = static_cast<const char*>(p);
     size_ = static_cast<size_t>(st.st_size);

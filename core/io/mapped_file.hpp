@@ -18,6 +18,7 @@ class MappedFile {
   // NotFound when the file does not exist, Unreadable when it cannot be opened or mapped
   // (or is a directory). Replaces a previous mapping.
   IoStatus open(const std::filesystem::path& file);
+  IoStatus open(const char* file);
   void close();
 
   std::string_view text() const { return {data_, size_}; }

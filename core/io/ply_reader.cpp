@@ -75,7 +75,7 @@ size_t split_words(std::string_view line, std::string_view* words, size_t max) {
   return n;
 }
 
-IoStatus parse_header(const std::filesystem::path& file, std::string_view data, PlyHeader& h) {
+IoStatus parse_header(FileName file, std::string_view data, PlyHeader& h) {
   LineReader lines(data);
   std::string_view line;
   if (!lines.next(line) || line != "ply")
@@ -186,7 +186,7 @@ double load(PlyType t, const unsigned char* p) {
   return 0;
 }
 
-IoStatus read_binary(const std::filesystem::path& file, std::string_view data, const PlyHeader& h,
+IoStatus read_binary(FileName file, std::string_view data, const PlyHeader& h,
                      PointCloud& out) {
   const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
   const size_t end = data.size();
@@ -241,7 +241,7 @@ IoStatus read_binary(const std::filesystem::path& file, std::string_view data, c
   return {};
 }
 
-IoStatus read_ascii(const std::filesystem::path& file, std::string_view data, const PlyHeader& h,
+IoStatus read_ascii(FileName file, std::string_view data, const PlyHeader& h,
                     PointCloud& out) {
   LineReader lines(data.substr(h.data_offset), h.data_line);
   std::string_view line;
@@ -284,7 +284,7 @@ IoStatus read_ascii(const std::filesystem::path& file, std::string_view data, co
 
 }  // namespace
 
-IoStatus read_ply(const std::filesystem::path& file, std::string_view data, PointCloud& out) {
+IoStatus read_ply(FileName file, std::string_view data, PointCloud& out) {
   PlyHeader h;
   if (auto s = parse_header(file, data, h); !s) return s;
   const size_t n = h.elements[h.vertex].count;

@@ -12,23 +12,34 @@
 namespace core::io {
 
 IoStatus read_point_cloud(const std::filesystem::path& file, PointCloud& out) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  IoStatus (*reader)(const std::filesystem::path&, std::string_view, PointCloud&) = nullptr;
-  if (ext == ".ply")
+  return read_point_cloud(file.c_str(), out);
+}
+
+IoStatus read_point_cloud(const char* file, PointCloud& out) {
+  // The extension as std::filesystem::path::extension() gives it, compared in lower case.
+  const std::string_view path(file);
+  const std::string_view name = path.substr(path.rfind('/') + 1);  // npos + 1: all of it
+  const size_t dot = name.rfind('.');
+  const std::string_view ext = dot == std::string_view::npos || dot == 0 || name == ".." ? std::string_view()
+                                                                                        : name.substr(dot);
+  char lower[8] = "";
+  if (ext.size() < sizeof lower)
+    std::transform(ext.begin(), ext.end(), lower, [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string_view e(lower);
+  IoStatus (*reader)(FileName, std::string_view, PointCloud&) = nullptr;
+  if (e == ".ply")
     reader = read_ply;
-  else if (ext == ".pts")
+  else if (e == ".pts")
     reader = read_pts;
-  else if (ext == ".ptx")
+  else if (e == ".ptx")
     reader = read_ptx;
-  else if (ext == ".xyz" || ext == ".txt")
+  else if (e == ".xyz" || e == ".txt")
     reader = read_xyz;
   else
     return fail(IoError::Unsupported,
-                strprintf("%s: unsupported point-cloud extension \"%s\" (expected .ply, .pts, "
+                strprintf("%s: unsupported point-cloud extension \"%.*s\" (expected .ply, .pts, "
                           ".ptx, .xyz or .txt)",
-                          file.c_str(), ext.c_str()));
+                          file, int(ext.size()), ext.data()));
   out.points.clear();
   MappedFile mapped;
   if (auto s = mapped.open(file); !s) return s;

@@ -32,6 +32,7 @@ struct PointCloud {
 // CapacityExceeded, MissingKey for a PLY without x/y/z) name the file and the line (ascii)
 // or byte offset (binary); on any error out.points is left empty, never partly filled.
 IoStatus read_point_cloud(const std::filesystem::path& file, PointCloud& out);
+IoStatus read_point_cloud(const char* file, PointCloud& out);  // no path object: per epoch
 
 // Writes binary_little_endian PLY with double x y z (world coordinates).
 IoStatus write_ply(const std::filesystem::path& file, const PointCloud& cloud);

@@ -5,7 +5,7 @@
 
 namespace core::io {
 
-IoStatus read_pts(const std::filesystem::path& file, std::string_view data, PointCloud& out) {
+IoStatus read_pts(FileName file, std::string_view data, PointCloud& out) {
   LineReader lines(data);
   std::string_view line;
   if (!lines.next_content(line))

@@ -12,7 +12,7 @@ namespace core::io {
 namespace {
 
 // One header line of exactly n numbers into v; an error names the line and what it holds.
-IoStatus header_line(const std::filesystem::path& file, LineReader& lines, double* v, int n,
+IoStatus header_line(FileName file, LineReader& lines, double* v, int n,
                      const char* what) {
   std::string_view line;
   if (!lines.next_content(line))
@@ -31,7 +31,7 @@ bool is_count(double d) {
 
 }  // namespace
 
-IoStatus read_ptx(const std::filesystem::path& file, std::string_view data, PointCloud& out) {
+IoStatus read_ptx(FileName file, std::string_view data, PointCloud& out) {
   LineReader lines(data);
   std::string_view line;
   if (!lines.next_content(line))

@@ -5,7 +5,7 @@
 
 namespace core::io {
 
-IoStatus read_xyz(const std::filesystem::path& file, std::string_view data, PointCloud& out) {
+IoStatus read_xyz(FileName file, std::string_view data, PointCloud& out) {
   LineReader lines(data);
   std::string_view line;
   while (lines.next_content(line, /*comments=*/true)) {

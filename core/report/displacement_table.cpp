@@ -1,8 +1,12 @@
 #include "core/report/displacement_table.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
-#include <memory>
 
 #include "core/common/strings.hpp"
 
@@ -14,22 +18,68 @@ const char* displacement_csv_header() {
 }
 
 ReportStatus write_displacements_csv(const std::filesystem::path& file, const pipeline::EpochResult& r) {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(file.c_str(), "w"), &std::fclose);
-  if (!f) return fail(ReportError::Write, strprintf("cannot write %s", file.c_str()));
-  std::fprintf(f.get(), "%s\n", displacement_csv_header());
-  // A row in three calls: glibc's printf takes a heap buffer for more than ~20 conversions
-  // in one call (the appliance writes this file every epoch and must not allocate).
-  for (const auto& p : r.points) {
-    std::fprintf(f.get(), "%d,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,", p.id, p.ref_u, p.ref_v, p.cur_u, p.cur_v,
-                 p.ref_world.x(), p.ref_world.y(), p.ref_world.z());
-    std::fprintf(f.get(), "%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,", p.cur_world.x(), p.cur_world.y(),
-                 p.cur_world.z(), p.d_mm.x(), p.d_mm.y(), p.d_mm.z(), p.d3d_mm, p.sigma_dh_mm, p.d2d_mm);
-    std::fprintf(f.get(), "%.4f,%.4f,%.3f,%.3g,%d,%.4f,%d,%d\n", std::sqrt(p.cov_mm2(0, 0)),
-                 std::sqrt(p.cov_mm2(1, 1)), p.test.statistic, p.test.p_value, p.test.significant ? 1 : 0, p.zncc,
-                 p.ref_support, p.cur_support);
+  return write_displacements_csv(file.c_str(), r);
+}
+
+namespace {
+
+// Rows formatted into a stack buffer and written with write(2): no FILE, no heap (the
+// appliance writes this file every epoch).
+class CsvOut {
+ public:
+  explicit CsvOut(int fd) : fd_(fd) {}
+  // Appends the formatted text; when it does not fit, writes out what is there and tries
+  // again (a piece longer than the whole buffer is a write error).
+  [[gnu::format(printf, 2, 3)]] void printf(const char* fmt, ...) {
+    for (;;) {
+      va_list ap;
+      va_start(ap, fmt);
+      const int n = std::vsnprintf(buf_ + len_, sizeof buf_ - len_, fmt, ap);
+      va_end(ap);
+      if (n >= 0 && size_t(n) < sizeof buf_ - len_) {
+        len_ += size_t(n);
+        return;
+      }
+      if (n < 0 || len_ == 0 || !flush()) break;
+    }
+    failed_ = true;
   }
-  if (std::fflush(f.get()) != 0 || std::ferror(f.get()))
-    return fail(ReportError::Write, strprintf("write error on %s", file.c_str()));
+  bool flush() {
+    for (size_t off = 0; off < len_ && !failed_;) {
+      const ssize_t n = ::write(fd_, buf_ + off, len_ - off);
+      if (n > 0) off += size_t(n);
+      else if (n == 0 || errno != EINTR) failed_ = true;
+    }
+    len_ = 0;
+    return !failed_;
+  }
+
+ private:
+  int fd_;
+  char buf_[16384];
+  size_t len_ = 0;
+  bool failed_ = false;
+};
+
+}  // namespace
+
+ReportStatus write_displacements_csv(const char* file, const pipeline::EpochResult& r) {
+  const int fd = ::open(file, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return fail(ReportError::Write, strprintf("cannot write %s", file));
+  CsvOut out(fd);
+  out.printf("%s\n", displacement_csv_header());
+  // A row in three calls: glibc's printf takes a heap buffer for more than ~20 conversions
+  // in one call.
+  for (const auto& p : r.points) {
+    out.printf("%d,%.4f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,", p.id, p.ref_u, p.ref_v, p.cur_u, p.cur_v, p.ref_world.x(),
+               p.ref_world.y(), p.ref_world.z());
+    out.printf("%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,", p.cur_world.x(), p.cur_world.y(), p.cur_world.z(),
+               p.d_mm.x(), p.d_mm.y(), p.d_mm.z(), p.d3d_mm, p.sigma_dh_mm, p.d2d_mm);
+    out.printf("%.4f,%.4f,%.3f,%.3g,%d,%.4f,%d,%d\n", std::sqrt(p.cov_mm2(0, 0)), std::sqrt(p.cov_mm2(1, 1)),
+               p.test.statistic, p.test.p_value, p.test.significant ? 1 : 0, p.zncc, p.ref_support, p.cur_support);
+  }
+  const bool written = out.flush();
+  if (::close(fd) != 0 || !written) return fail(ReportError::Write, strprintf("write error on %s", file));
   return {};
 }
 

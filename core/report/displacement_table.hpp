@@ -11,5 +11,7 @@ namespace core::report {
 const char* displacement_csv_header();
 
 ReportStatus write_displacements_csv(const std::filesystem::path& file, const pipeline::EpochResult& r);
+// The same without a path object and without heap allocation (the appliance's per epoch).
+ReportStatus write_displacements_csv(const char* file, const pipeline::EpochResult& r);
 
 }  // namespace core::report

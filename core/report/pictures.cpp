@@ -12,12 +12,12 @@
 namespace core::report {
 namespace {
 
-ReportStatus write_png(const std::filesystem::path& file, const cv::Mat& img) {
+ReportStatus write_png(const char* file, const cv::Mat& img) {
   try {
     const OpenCvScope cv_scope;
-    if (!cv::imwrite(file.string(), img)) return fail(ReportError::Write, strprintf("cannot write %s", file.c_str()));
+    if (!cv::imwrite(file, img)) return fail(ReportError::Write, strprintf("cannot write %s", file));
   } catch (const cv::Exception& e) {
-    return fail(ReportError::Encode, strprintf("cannot encode %s: %s", file.c_str(), e.what()));
+    return fail(ReportError::Encode, strprintf("cannot encode %s: %s", file, e.what()));
   }
   return {};
 }
@@ -34,6 +34,10 @@ double nice_floor(double x) {
 
 ReportStatus write_vector_plot(const std::filesystem::path& file, const cv::Mat& grey,
                                const pipeline::EpochResult& r, int max_width) {
+  return write_vector_plot(file.c_str(), grey, r, max_width);
+}
+
+ReportStatus write_vector_plot(const char* file, const cv::Mat& grey, const pipeline::EpochResult& r, int max_width) {
   const double scale = grey.cols > max_width ? double(max_width) / grey.cols : 1.0;
   cv::Mat img;
   double longest = 0;
@@ -65,7 +69,7 @@ ReportStatus write_vector_plot(const std::filesystem::path& file, const cv::Mat&
     cv::putText(img, summary, {x0 + int(bar_mm * px_per_mm) + 10, y0 + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   } catch (const cv::Exception& e) {
-    return fail(ReportError::Encode, strprintf("cannot draw %s: %s", file.c_str(), e.what()));
+    return fail(ReportError::Encode, strprintf("cannot draw %s: %s", file, e.what()));
   }
   return write_png(file, img);
 }
@@ -84,7 +88,7 @@ ReportStatus write_histogram(const std::filesystem::path& file, std::span<const 
   const size_t n = values.size();
   if (n == 0) {
     cv::putText(img, "no values", {left, h / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    return write_png(file, img);
+    return write_png(file.c_str(), img);
   }
   if (hi <= lo) hi = lo + 1e-9;
   bins = std::clamp(bins, 1, 200);
@@ -109,7 +113,7 @@ ReportStatus write_histogram(const std::filesystem::path& file, std::span<const 
   label(strprintf("%d", cmax), {10, top + 5});
   const double mean = sum / n, sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0;
   label(strprintf("n = %zu   mean = %.4g   sd = %.4g", n, mean, sd), {left + 10, top - 15}, 0.5);
-  return write_png(file, img);
+  return write_png(file.c_str(), img);
 }
 
 }  // namespace core::report

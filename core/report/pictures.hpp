@@ -15,6 +15,9 @@ namespace core::report {
 // red = significant, blue = not significant. Written at most `max_width` pixels wide.
 ReportStatus write_vector_plot(const std::filesystem::path& file, const cv::Mat& grey,
                                const pipeline::EpochResult& r, int max_width = 1600);
+// The same without a path object (what the drawing allocates is OpenCV's).
+ReportStatus write_vector_plot(const char* file, const cv::Mat& grey, const pipeline::EpochResult& r,
+                               int max_width = 1600);
 
 // A histogram of `values` with `bins` bars, axis labels and n / mean / sd printed.
 ReportStatus write_histogram(const std::filesystem::path& file, std::span<const double> values,

@@ -1,6 +1,5 @@
 #include "firmware/storage/raw_ring.hpp"
 
-#include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -107,13 +106,8 @@ StorageStatus RawRing::evict(size_t i) {
   } else if (auto st = fsync_dir(dir_text_.c_str()); !st) {
     return st;
   }
-  if (DIR* dp = ::opendir(d)) {
-    while (const dirent* e = ::readdir(dp))
-      if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) ::unlinkat(::dirfd(dp), e->d_name, 0);
-    ::closedir(dp);
-  }
-  if (::rmdir(d) != 0 && errno != ENOENT)
-    return fail(StorageError::Io, strprintf("raw ring: cannot remove %s: %s", d, std::strerror(errno)));
+  if (const int err = core::remove_tree(d))
+    return fail(StorageError::Io, strprintf("raw ring: cannot remove %s: %s", d, std::strerror(err)));
   used_ -= epochs_[i].bytes;
   const std::int64_t gone = epochs_[i].epoch;
   epochs_.retain([&](const Usage& u) { return u.epoch != gone; });
@@ -188,15 +182,40 @@ StorageStatus RawRing::store(std::int64_t epoch, std::string_view name, std::str
   return {};
 }
 
-StorageStatus RawRing::store_file(std::int64_t epoch, std::string_view name, const fs::path& src) {
+StorageStatus RawRing::store_file(std::int64_t epoch, std::string_view name, const char* src) {
   struct stat in{};
-  if (::stat(src.c_str(), &in) != 0)
-    return fail(StorageError::Io, strprintf("raw ring: cannot read %s: %s", src.c_str(), std::strerror(errno)));
+  if (::stat(src, &in) != 0)
+    return fail(StorageError::Io, strprintf("raw ring: cannot read %s: %s", src, std::strerror(errno)));
   PathBuf target;
   if (auto st = begin(epoch, name, std::uint64_t(in.st_size), target); !st) return st;
-  if (auto st = copy_file_atomic(src.c_str(), target); !st) return st;
+  if (auto st = copy_file_atomic(src, target); !st) return st;
   struct stat out{};
   account(epoch, ::stat(target, &out) == 0 ? std::uint64_t(out.st_size) : std::uint64_t(in.st_size));
+  return {};
+}
+
+StorageStatus RawRing::store_dir(std::int64_t epoch, const char* src, const core::Deadline& deadline) {
+  if (const int err = listing_.open(src))
+    return fail(StorageError::Io, strprintf("raw ring: cannot list %s: %s", src, std::strerror(err)));
+  PathBuf file;
+  int stored = 0;
+  while (const auto* e = listing_.next()) {
+    if (!e->regular) continue;
+    if (deadline.expired()) {
+      listing_.close();
+      return fail(StorageError::TimeLimit, strprintf("raw ring: time limit %lld ms reached after %d files of %s",
+                                                     deadline.limit_ms(), stored, src));
+    }
+    std::snprintf(file, sizeof file, "%s/%.*s", src, int(e->name.size()), e->name.data());
+    if (auto st = store_file(epoch, e->name, file); !st) {
+      listing_.close();
+      return st;
+    }
+    ++stored;
+  }
+  const int err = listing_.error();
+  listing_.close();
+  if (err) return fail(StorageError::Io, strprintf("raw ring: cannot list %s: %s", src, std::strerror(err)));
   return {};
 }
 

@@ -4,8 +4,9 @@
 // A size quota holds: before a file is written the oldest epochs are evicted until it
 // fits, never the protected (reference) epoch and never the epoch being written. open()
 // removes temporaries left by a crash and counts what is there. The per-epoch bookkeeping
-// lives in a vector reserved in open() (max_epochs) and paths are built on the stack, so
-// store() and the eviction it causes make no heap allocation of their own.
+// lives in a vector reserved in open() (max_epochs), paths are built on the stack and
+// directories are listed with a core::DirReader whose buffer comes with the ring, so store(),
+// store_file(), store_dir() and the eviction they cause make no heap allocation of their own.
 #include <limits.h>
 
 #include <cstdint>
@@ -15,6 +16,8 @@
 #include <vector>
 
 #include "core/common/bounded_vector.hpp"
+#include "core/common/deadline.hpp"
+#include "core/common/directory.hpp"
 #include "firmware/storage/storage_error.hpp"
 
 namespace firmware::storage {
@@ -28,7 +31,14 @@ class RawRing {
   std::int64_t protected_epoch() const { return protected_; }
 
   StorageStatus store(std::int64_t epoch, std::string_view name, std::string_view bytes);
-  StorageStatus store_file(std::int64_t epoch, std::string_view name, const std::filesystem::path& src);
+  StorageStatus store_file(std::int64_t epoch, std::string_view name, const char* src);
+  StorageStatus store_file(std::int64_t epoch, std::string_view name, const std::filesystem::path& src) {
+    return store_file(epoch, name, src.c_str());
+  }
+  // Every regular file of the directory src (e.g. an epoch's bundle), under its own name.
+  // Once the deadline has passed it stops before the next file (StorageError::TimeLimit);
+  // the files stored so far stay (complete) for the caller to remove().
+  StorageStatus store_dir(std::int64_t epoch, const char* src, const core::Deadline& deadline = {});
 
   // Complete files of an epoch (temporaries are never listed), sorted by name.
   StorageStatus files(std::int64_t epoch, std::vector<std::string>& out) const;
@@ -63,6 +73,7 @@ class RawRing {
   std::int64_t protected_ = 0;
   size_t cleaned_ = 0;
   core::BoundedVector<Usage> epochs_;  // sorted by epoch id
+  core::DirReader listing_;            // store_dir()'s
 };
 
 }  // namespace firmware::storage

@@ -1,17 +1,26 @@
 #include "hal/import/bundle_importer.hpp"
 
-#include <algorithm>
+#include <sys/stat.h>
 
-#include "core/io/epoch_bundle.hpp"
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "core/common/strings.hpp"
 #include "core/io/jobxml.hpp"
 
 namespace hal::import {
 
 namespace fs = std::filesystem;
+using core::strprintf;
 
-BundleImporter::BundleImporter(ImportConfig config, clock::Clock& clock) : cfg_(std::move(config)), clock_(clock) {
+BundleImporter::BundleImporter(ImportConfig config, clock::Clock& clock)
+    : cfg_(std::move(config)), clock_(clock), watch_text_(cfg_.watch_dir.string()), store_text_(cfg_.store_dir.string()) {
+  names_.reserve(cfg_.max_pending);
   seen_.reserve(cfg_.max_pending);
   problems_.reserve(cfg_.max_pending);
+  meta_.sensors.reserve(8);
 }
 
 core::Status<ImportError> BundleImporter::open() {
@@ -28,107 +37,120 @@ core::Status<ImportError> BundleImporter::open() {
   return {};
 }
 
-namespace {
-
-// The one *.jxl job file of an export directory, else empty and why.
-fs::path find_job_file(const fs::path& dir, std::string& why) {
-  std::error_code ec;
-  fs::path found;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().extension() != ".jxl" || !it->is_regular_file(ec)) continue;
-    if (!found.empty()) {
-      why = dir.string() + ": more than one .jxl job file";
-      return {};
-    }
-    found = it->path();
+int BundleImporter::list_exports() {
+  names_.clear();
+  if (const int err = dir_.open(watch_text_.c_str())) return err;
+  while (const auto* e = dir_.next()) {
+    if (e->name.front() == '.' || !e->directory) continue;
+    Name n;
+    std::snprintf(n.text, sizeof n.text, "%.*s", int(e->name.size()), e->name.data());
+    if (names_.try_push(n)) continue;
+    // Full: keep the lowest names (the oldest exports are taken first).
+    auto highest = std::max_element(names_.begin(), names_.end());
+    if (n < *highest) *highest = n;
   }
-  if (ec) why = dir.string() + ": cannot list: " + ec.message();
-  else if (found.empty()) why = dir.string() + ": no epoch.json and no .jxl job file";
-  return found;
+  const int err = dir_.error();
+  dir_.close();
+  std::sort(names_.begin(), names_.end());
+  return err;
 }
 
-}  // namespace
-
-std::uint64_t BundleImporter::signature(const fs::path& dir, std::string& why,
-                                        std::optional<core::io::EpochMeta>* jobxml_meta) const {
-  std::error_code ec;
-  fs::path first = dir / "epoch.json";
-  const bool bundle = fs::exists(first, ec);
-  if (!bundle && (first = find_job_file(dir, why)).empty()) return 0;
-  auto meta = [&]() -> core::io::IoResult<core::io::EpochMeta> {
-    if (bundle) return core::io::read_epoch_meta(dir);
-    auto job = core::io::read_jobxml(first);
-    if (!job) return job.error();
-    return core::io::jobxml_epoch_meta(*job, dir);
-  }();
-  if (!meta) {
-    why = meta.message();
-    return 0;
+bool BundleImporter::find_job_file(std::string& why) {
+  job_.clear();
+  if (const int err = dir_.open(export_.c_str())) {
+    why = strprintf("%s: cannot list: %s", export_.c_str(), std::strerror(err));
+    return false;
   }
-  std::uint64_t sig = 1469598103934665603ull;  // FNV-1a over sizes and times
-  for (const fs::path& f : {first, meta->image_file, meta->scan_file}) {
-    const auto size = fs::file_size(f, ec);
-    if (ec) {
-      why = f.string() + ": " + ec.message();
+  bool more = false;
+  while (const auto* e = dir_.next()) {
+    const std::string_view n = e->name;
+    if (n.size() <= 4 || n.substr(n.size() - 4) != ".jxl" || !e->regular) continue;
+    if (!job_.empty()) more = true;
+    else job_.join(export_.view(), n);
+  }
+  const int err = dir_.error();
+  dir_.close();
+  if (err) why = strprintf("%s: cannot list: %s", export_.c_str(), std::strerror(err));
+  else if (more) why = strprintf("%s: more than one .jxl job file", export_.c_str());
+  else if (job_.empty()) why = strprintf("%s: no epoch.json and no .jxl job file", export_.c_str());
+  return why.empty();
+}
+
+std::uint64_t BundleImporter::signature(std::string& why, std::optional<core::io::EpochMeta>& jobxml_meta) {
+  core::PathBuffer first;
+  struct stat st {};
+  const bool bundle = first.join(export_.view(), "epoch.json") && ::stat(first.c_str(), &st) == 0;
+  const char* files[3] = {first.c_str(), nullptr, nullptr};
+  if (bundle) {
+    if (auto read = meta_reader_.read(export_.view(), meta_); !read) {
+      why = read.message();
       return 0;
     }
-    const auto time = fs::last_write_time(f, ec).time_since_epoch().count();
-    for (std::uint64_t v : {std::uint64_t(size), std::uint64_t(time)}) sig = (sig ^ v) * 1099511628211ull;
+    files[1] = meta_reader_.image_file().c_str();
+    files[2] = meta_reader_.scan_file().c_str();
+  } else {
+    if (!find_job_file(why)) return 0;
+    auto job = core::io::read_jobxml(job_.c_str());
+    auto meta = job ? core::io::jobxml_epoch_meta(*job, export_.c_str()) : core::io::IoResult<core::io::EpochMeta>(job.error());
+    if (!meta) {
+      why = meta.message();
+      return 0;
+    }
+    jobxml_meta = std::move(*meta);
+    first.assign(job_.view());
+    files[1] = jobxml_meta->image_file.c_str();
+    files[2] = jobxml_meta->scan_file.c_str();
+  }
+  std::uint64_t sig = 1469598103934665603ull;  // FNV-1a over sizes and times
+  for (const char* f : files) {
+    if (::stat(f, &st) != 0) {
+      why = strprintf("%s: %s", f, std::strerror(errno));
+      jobxml_meta.reset();
+      return 0;
+    }
+    const std::uint64_t time = std::uint64_t(st.st_mtim.tv_sec) * 1000000000ull + std::uint64_t(st.st_mtim.tv_nsec);
+    for (std::uint64_t v : {std::uint64_t(st.st_size), time}) sig = (sig ^ v) * 1099511628211ull;
   }
   why.clear();
-  if (!bundle && jobxml_meta) *jobxml_meta = std::move(*meta);
   return sig;
 }
 
-core::Result<fs::path, ImportError> BundleImporter::take(const fs::path& dir, const std::string& name,
-                                                         std::optional<core::io::EpochMeta>& job) {
-  std::error_code ec;
-  const fs::path target = cfg_.store_dir / name;
-  auto move = [&](const fs::path& from, const fs::path& to) -> core::Status<ImportError> {
-    fs::rename(from, to, ec);
-    if (ec) return core::fail(ImportError::Io, from.string() + " -> " + to.string() + ": cannot move: " + ec.message());
-    return {};
+core::Status<ImportError> BundleImporter::take(std::string_view name, std::optional<core::io::EpochMeta>& job) {
+  auto move = [](const char* from, const char* to) -> core::Status<ImportError> {
+    if (::rename(from, to) == 0) return {};
+    return core::fail(ImportError::Io, strprintf("%s -> %s: cannot move: %s", from, to, std::strerror(errno)));
   };
-  if (!job) {
-    if (auto st = move(dir, target); !st) return st.error();
-    return target;
-  }
-  const fs::path partial = cfg_.store_dir / ("." + name + ".partial");
-  fs::remove_all(partial, ec);  // left by an import that a power cut interrupted
-  if (auto st = move(dir, partial); !st) return st.error();
+  if (!taken_.join(store_text_, name))
+    return core::fail(ImportError::Io, store_text_ + ": path too long for " + std::string(name));
+  if (!job) return move(export_.c_str(), taken_.c_str());
+  // JobXML: the contract's epoch.json is written into a hidden copy, renamed into place.
+  const std::string partial = store_text_ + "/." + std::string(name) + ".partial";
+  core::remove_tree(partial.c_str());  // left by an import that a power cut interrupted
+  if (auto st = move(export_.c_str(), partial.c_str()); !st) return st;
+  const fs::path dir(export_.c_str());
   job->image_file = partial / job->image_file.lexically_relative(dir);
   job->scan_file = partial / job->scan_file.lexically_relative(dir);
   job->dir = partial;
   if (auto st = core::io::write_epoch_meta(*job); !st)
-    return core::fail(ImportError::Io, partial.string() + ": cannot write epoch.json: " + st.message());
-  if (auto st = move(partial, target); !st) return st.error();
-  return target;
+    return core::fail(ImportError::Io, partial + ": cannot write epoch.json: " + st.message());
+  return move(partial.c_str(), taken_.c_str());
 }
 
-core::Result<std::optional<fs::path>, ImportError> BundleImporter::poll() {
+core::Result<std::optional<std::string_view>, ImportError> BundleImporter::poll() {
   problems_.clear();
-  std::error_code ec;
-  fs::directory_iterator it(cfg_.watch_dir, ec);
-  if (ec) return core::fail(ImportError::NotFound, cfg_.watch_dir.string() + ": cannot list: " + ec.message());
-  // Sorted names: the oldest export (lowest name) first.
-  std::vector<std::string> names;
-  for (; it != fs::directory_iterator(); it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.empty() || name[0] == '.' || !it->is_directory(ec)) continue;
-    names.push_back(name);
-  }
-  std::sort(names.begin(), names.end());
-  std::erase_if(seen_, [&](const Seen& s) { return !std::binary_search(names.begin(), names.end(), s.name); });
+  if (const int err = list_exports())
+    return core::fail(ImportError::NotFound, strprintf("%s: cannot list: %s", watch_text_.c_str(), std::strerror(err)));
+  std::erase_if(seen_, [&](const Seen& s) { return !std::binary_search(names_.begin(), names_.end(), s.name); });
   const auto now = clock_.now();
-  for (const auto& name : names) {
-    const fs::path dir = cfg_.watch_dir / name;
+  for (const Name& name : names_) {
+    if (!export_.join(watch_text_, name.view())) continue;  // cannot be: the listing gave it
     std::string why;
     std::optional<core::io::EpochMeta> job;
-    const std::uint64_t sig = signature(dir, why, &job);
-    auto s = std::find_if(seen_.begin(), seen_.end(), [&](const Seen& x) { return x.name == name; });
+    const std::uint64_t sig = signature(why, job);
+    auto s = std::find_if(seen_.begin(), seen_.end(), [&](const Seen& x) { return x.name.view() == name.view(); });
     if (!why.empty()) {
       if (s != seen_.end()) seen_.erase(s);
-      if (problems_.size() < cfg_.max_pending) problems_.push_back(name + ": not complete: " + why);
+      if (problems_.size() < cfg_.max_pending) problems_.push_back(std::string(name.view()) + ": not complete: " + why);
       continue;
     }
     if (s == seen_.end()) {
@@ -140,12 +162,11 @@ core::Result<std::optional<fs::path>, ImportError> BundleImporter::poll() {
       continue;
     }
     if (now - s->since < cfg_.settle) continue;
-    auto taken = take(dir, name, job);
-    if (!taken) return taken.error();
+    if (auto st = take(name.view(), job); !st) return st.error();
     seen_.erase(s);
-    return std::optional<fs::path>(*taken);
+    return std::optional<std::string_view>(taken_.view());
   }
-  return std::optional<fs::path>();
+  return std::optional<std::string_view>();
 }
 
 }  // namespace hal::import

@@ -20,15 +20,28 @@
 // were unchanged for `settle`. It is taken by renaming it to <store>/.<name>.partial,
 // writing the contract's epoch.json into it there and renaming that to <store>/<name>: the
 // cycle only ever sees a whole contract bundle.
+//
+// A look at contract bundles makes no heap allocation (after the first, which sizes the
+// JSON tree): the directory is listed with core::DirReader into a name table reserved for
+// max_pending exports (beyond that the lowest names are kept, the rest wait for a later
+// look), paths are core::PathBuffers, epoch.json is read by a kept core::io::EpochMetaReader.
+// Reasons for problems() and JobXML exports (parsed by core/io/jobxml) do allocate.
+#include <limits.h>
+
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "core/common/bounded_vector.hpp"
+#include "core/common/directory.hpp"
+#include "core/common/path_buffer.hpp"
 #include "core/common/result.hpp"
 #include "core/io/epoch_bundle.hpp"
+#include "core/io/epoch_meta_reader.hpp"
 #include "hal/clock/clock.hpp"
 
 namespace hal::import {
@@ -51,30 +64,46 @@ class BundleImporter {
 
   // Creates the store directory; fails when the watched directory is missing.
   core::Status<ImportError> open();
-  // One look: the path (in store_dir) of a bundle taken now, or nullopt.
-  core::Result<std::optional<std::filesystem::path>, ImportError> poll();
+  // One look: the path (in store_dir) of a bundle taken now (valid until the next poll), or
+  // nullopt.
+  core::Result<std::optional<std::string_view>, ImportError> poll();
   // Why the watched bundles that are not complete are not (one line each; for events).
   const std::vector<std::string>& problems() const { return problems_; }
   const ImportConfig& config() const { return cfg_; }
 
  private:
+  struct Name {
+    char text[NAME_MAX + 1];
+    std::string_view view() const { return text; }
+    bool operator<(const Name& o) const { return view() < o.view(); }
+  };
   struct Seen {
-    std::string name;
+    Name name;
     std::uint64_t signature = 0;  // sizes and times of the bundle's files
     clock::TimePoint since{};     // when the signature was first seen
   };
-  // The export's signature (sizes and times of its files), 0 and a reason why it is not
-  // complete; for a JobXML export also its epoch (meta, else nullopt).
-  std::uint64_t signature(const std::filesystem::path& dir, std::string& why,
-                          std::optional<core::io::EpochMeta>* jobxml_meta) const;
-  // Moves a complete export into the store (for JobXML with its epoch.json written there).
-  core::Result<std::filesystem::path, ImportError> take(const std::filesystem::path& dir, const std::string& name,
-                                                     std::optional<core::io::EpochMeta>& jobxml_meta);
+  // The sub-directories of the watched directory not starting with '.', sorted (the lowest
+  // max_pending of them); 0 or errno.
+  int list_exports();
+  // The signature (sizes and times of its files) of the export at export_, 0 and a reason
+  // why it is not complete; for a JobXML export also its epoch (meta, else nullopt).
+  std::uint64_t signature(std::string& why, std::optional<core::io::EpochMeta>& jobxml_meta);
+  // The one *.jxl job file of the export at export_ into job_, else false and why.
+  bool find_job_file(std::string& why);
+  // Moves the complete export at export_ into the store as taken_ (for JobXML with its
+  // epoch.json written there).
+  core::Status<ImportError> take(std::string_view name, std::optional<core::io::EpochMeta>& jobxml_meta);
 
   ImportConfig cfg_;
   clock::Clock& clock_;
+  std::string watch_text_, store_text_;  // the directories as text, for the PathBuffers
+  core::DirReader dir_;
+  core::io::EpochMetaReader meta_reader_;
+  core::io::EpochMeta meta_;  // what a look reads (its storage kept)
+  core::BoundedVector<Name> names_;
   std::vector<Seen> seen_;
   std::vector<std::string> problems_;
+  core::PathBuffer export_, job_, taken_;
 };
 
 }  // namespace hal::import

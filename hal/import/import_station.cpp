@@ -1,5 +1,7 @@
 #include "hal/import/import_station.hpp"
 
+#include <sys/stat.h>
+
 #include <ctime>
 
 namespace hal::import {
@@ -11,8 +13,8 @@ core::Error<InstrumentError> ImportStation::unsupported(const char* what) const 
 }
 
 core::Result<instrument::InstrumentTime, InstrumentError> ImportStation::ping() {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir_, ec))
+  struct stat st {};  // not std::filesystem: no path object per ping
+  if (::stat(dir_.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     return core::fail(InstrumentError::Disconnected, dir_ + ": the import directory is not reachable");
   const std::time_t now = std::time(nullptr);
   std::tm tm{};

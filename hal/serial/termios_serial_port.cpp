@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -93,12 +94,16 @@ int TermiosSerialPort::remaining_ms(clock::TimePoint deadline) const {
   return int(std::clamp<long long>(left, 0, 1 << 30));
 }
 
-core::Error<DeviceError> TermiosSerialPort::lost(int err, const char* what) {
+void TermiosSerialPort::hang_up() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   was_lost_ = true;
   backoff_ = config_.reopen_backoff_min;
   next_attempt_ = clock_.now() + backoff_;
+}
+
+core::Error<DeviceError> TermiosSerialPort::lost(int err, const char* what) {
+  hang_up();
   return core::fail(DeviceError::Disconnected,
                     config_.path + ": " + what + ": " + (err ? std::strerror(err) : "hang-up"));
 }
@@ -161,15 +166,22 @@ core::Result<size_t, DeviceError> TermiosSerialPort::read(std::span<uint8_t> buf
   }
 }
 
+bool TermiosSerialPort::replaced() const {
+  struct stat now {}, open {};
+  return ::stat(config_.path.c_str(), &now) == 0 && ::fstat(fd_, &open) == 0 && now.st_rdev != open.st_rdev;
+}
+
 core::Status<DeviceError> TermiosSerialPort::flush_input() {
   if (fd_ < 0) return {};
   pollfd p{fd_, 0, 0};
-  const bool hung = ::poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL));
+  const bool hung = (::poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL))) || replaced();
   if (!hung && ::tcflush(fd_, TCIFLUSH) == 0) return {};
-  // The device went away (e.g. power-cycled onto a new pty): reopen at once if it is back.
-  auto err = lost(hung ? 0 : errno, "flush");
+  // The device went away (e.g. power-cycled onto a new pty): reopen at once if it is back
+  // (the message is built only when it is not: this happens after every power cycle).
+  const int err = hung ? 0 : errno;
+  hang_up();
   if (open()) return {};
-  return err;
+  return lost(err, "flush");
 }
 
 }  // namespace hal::serial

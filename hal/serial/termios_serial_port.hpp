@@ -6,7 +6,10 @@
 // The path may be a symlink; it is resolved at every (re)open. A hang-up (POLLHUP, EIO,
 // ENXIO) closes the port; the next call reopens it with exponential backoff
 // (SerialConfig::reopen_backoff_min..max) within that call's timeout, trying at least once
-// (at the latest at its deadline) however long the backoff has grown.
+// (at the latest at its deadline) however long the backoff has grown. flush_input() (the
+// start of every exchange) also reopens when the path has come to name another device.
+// flush_input() builds no error message unless the reopen fails: a power cycle of the
+// instrument between two exchanges costs no heap allocation.
 #include "hal/clock/clock.hpp"
 #include "hal/serial/serial_port.hpp"
 
@@ -32,7 +35,12 @@ class TermiosSerialPort final : public SerialPort {
 
  private:
   core::Status<DeviceError> ensure_open(clock::TimePoint deadline);
-  core::Error<DeviceError> lost(int err, const char* what);  // closes, schedules the reopen
+  void hang_up();                                           // closes, schedules the reopen
+  // The path names another device than the open one now: a power-cycled instrument's new
+  // pty or a USB adapter re-enumerated behind the same link, whose old device may report
+  // its hang-up only later (after our request went to it).
+  bool replaced() const;
+  core::Error<DeviceError> lost(int err, const char* what);  // hang_up() and its error
   int remaining_ms(clock::TimePoint deadline) const;
 
   SerialConfig config_;

@@ -101,7 +101,7 @@ TEST(BundleImporter, HiddenDirectoriesAreIgnoredAndMissingWatchDirIsAnError) {
   auto r = imp.poll();
   ASSERT_TRUE(r);
   ASSERT_TRUE(*r);
-  EXPECT_EQ((*r)->filename(), "epoch-02");
+  EXPECT_EQ(fs::path(**r).filename(), "epoch-02");
 }
 
 }  // namespace
