@@ -5,23 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "hal/clock/rtc_wake_alarm.hpp"
+#include "tests/hal/common/read_text.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
 
 using hal::clock::RtcWakeAlarm;
 using hal::device::DeviceError;
-
-std::string contents(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(RtcWakeAlarm, SetClearAndReadBack) {
   rgbdmon_test::TempDir tmp;
@@ -32,14 +25,14 @@ TEST(RtcWakeAlarm, SetClearAndReadBack) {
   ASSERT_TRUE(none) << none.message();
   EXPECT_EQ(*none, 0);
   ASSERT_TRUE(rtc.set(1800000000));
-  EXPECT_EQ(contents(path), "1800000000\n");
+  EXPECT_EQ(rgbdmon_test::read_text(path), "1800000000\n");
   auto at = rtc.get();
   ASSERT_TRUE(at);
   EXPECT_EQ(*at, 1800000000);
   ASSERT_TRUE(rtc.set(1800003600));  // over an alarm already set (clear first)
   EXPECT_EQ(*rtc.get(), 1800003600);
   ASSERT_TRUE(rtc.clear());
-  EXPECT_EQ(contents(path), "0\n");
+  EXPECT_EQ(rgbdmon_test::read_text(path), "0\n");
   EXPECT_EQ(*rtc.get(), 0);
 }
 

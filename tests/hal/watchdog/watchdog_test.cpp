@@ -11,12 +11,12 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "hal/clock/sim_clock.hpp"
 #include "hal/watchdog/kicking_clock.hpp"
 #include "hal/watchdog/linux_watchdog.hpp"
+#include "tests/hal/common/read_text.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
@@ -24,13 +24,6 @@ namespace {
 using hal::device::DeviceError;
 using hal::watchdog::LinuxWatchdog;
 using namespace std::chrono_literals;
-
-std::string contents(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 TEST(LinuxWatchdog, MissingDeviceNamesThePath) {
   rgbdmon_test::TempDir tmp;
@@ -53,7 +46,7 @@ TEST(LinuxWatchdog, TimeoutOutOfRangeIsRefused) {
   ASSERT_FALSE(st);
   EXPECT_EQ(st.code(), DeviceError::BadConfig);
   EXPECT_NE(st.message().find("timeout 0 s"), std::string::npos) << st.message();
-  EXPECT_EQ(contents(tmp.file("wd")), "");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "");
 }
 
 TEST(LinuxWatchdog, RegularFileGetsKeepAlivesThenTheMagicClose) {
@@ -64,12 +57,12 @@ TEST(LinuxWatchdog, RegularFileGetsKeepAlivesThenTheMagicClose) {
   EXPECT_EQ(wd.timeout(), 15s);  // no ioctl interface: the requested one
   EXPECT_FALSE(wd.start(15s));   // already started
   for (int i = 0; i < 3; ++i) ASSERT_TRUE(wd.kick());
-  EXPECT_EQ(contents(tmp.file("wd")), "kkk");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "kkk");
   ASSERT_TRUE(wd.stop());
-  EXPECT_EQ(contents(tmp.file("wd")), "kkkV");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "kkkV");
   EXPECT_TRUE(wd.stop());        // stopping twice is harmless
   EXPECT_FALSE(wd.kick());       // closed
-  EXPECT_EQ(contents(tmp.file("wd")), "kkkV");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "kkkV");
 }
 
 TEST(LinuxWatchdog, DestroyedWithoutStopLeavesItArmed) {
@@ -80,7 +73,7 @@ TEST(LinuxWatchdog, DestroyedWithoutStopLeavesItArmed) {
     ASSERT_TRUE(wd.start(60s));
     ASSERT_TRUE(wd.kick());
   }
-  EXPECT_EQ(contents(tmp.file("wd")), "k");  // no 'V': a crashed appliance still resets the board
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "k");  // no 'V': a crashed appliance still resets the board
 }
 
 TEST(LinuxWatchdog, FifoReaderSeesTheByteProtocol) {
@@ -119,20 +112,20 @@ TEST(KickingClock, LongSleepsAreCutIntoKickedSlices) {
   hal::clock::SimClock sim;
   hal::watchdog::KickingClock clock(sim);
   clock.sleep_for(10s);  // nothing attached: one plain sleep
-  EXPECT_EQ(contents(tmp.file("wd")), "");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "");
   clock.attach(wd, 3s);
   const auto t0 = clock.now();
   clock.sleep_for(10s);  // 3 + 3 + 3 + 1
   EXPECT_EQ(clock.now() - t0, 10s);
-  EXPECT_EQ(contents(tmp.file("wd")), "kkkk");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "kkkk");
   clock.sleep_for(0s);
-  EXPECT_EQ(contents(tmp.file("wd")), "kkkk");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "kkkk");
   EXPECT_EQ(clock.failed_kicks(), 0);
   ASSERT_TRUE(wd.stop());
   clock.sleep_for(4s);  // the watchdog is closed: both kicks fail, the sleep still happens
   EXPECT_EQ(clock.failed_kicks(), 2);
   EXPECT_EQ(clock.now() - t0, 14s);
-  EXPECT_EQ(contents(tmp.file("wd")), "kkkkV");
+  EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wd")), "kkkkV");
 }
 
 }  // namespace
