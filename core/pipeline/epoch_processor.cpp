@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/analysis/summary_stats.hpp"
+#include "core/common/deadline_watch.hpp"
 #include "core/common/strings.hpp"
 #include "core/displacement/point_displacement.hpp"
 #include "core/displacement/surface_point.hpp"
@@ -22,6 +23,7 @@ const char* to_string(PipelineError e) {
     case PipelineError::Fusion: return "fusion";
     case PipelineError::Matching: return "matching";
     case PipelineError::NoDisplacements: return "no displacements";
+    case PipelineError::TimeLimit: return "time limit";
   }
   return "?";
 }
@@ -34,6 +36,15 @@ double seconds_since(Clock::time_point t0) {
 }
 
 constexpr size_t kMaxSensors = 32;
+
+Status<PipelineError> time_limit(const Deadline& d, const char* after) {
+  return fail(PipelineError::TimeLimit, strprintf("time limit %lld ms reached after %s", d.limit_ms(), after));
+}
+
+Status<PipelineError> time_limit(const Deadline& d, const char* in, const DeadlineWatch& w, size_t n, const char* what) {
+  return fail(PipelineError::TimeLimit, strprintf("time limit %lld ms reached in %s after %zu of %zu %s", d.limit_ms(), in,
+                                                  w.done(), n, what));
+}
 
 }  // namespace
 
@@ -111,13 +122,14 @@ cv::Mat feature_mask(const cv::Mat& scan_roi, const cv::Mat* user, cv::Mat& buff
 
 }  // namespace
 
-Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref) {
+Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref, const Deadline& deadline) {
   if (auto st = check_input(ref, cfg_.capacities, "reference"); !st) return st;
   State& s = *s_;
   s.has_reference = false;
   if (auto st = s.fusion.build(ref.meta->camera, *ref.cloud); !st)
     return fail(PipelineError::Fusion, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
                                                  ref.meta->scan_file.c_str(), st.message().c_str()));
+  if (deadline.expired()) return time_limit(deadline, "fusion");
   // ground sampling distance: the median D over a grid of the image times the pixel angle
   const auto& cam = ref.meta->camera;
   int n = 0;
@@ -149,17 +161,22 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref) {
   if (auto st = s.matcher->prepare_reference(*ref.grey, feature_mask(s.fusion.roi(), ref.roi, s.mask)); !st)
     return fail(PipelineError::Matching, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
                                                    ref.meta->image_file.c_str(), st.message().c_str()));
+  if (deadline.expired()) return time_limit(deadline, "the reference features");
   // D of every reference feature, before the fusion's buffers go to the current epochs
   const auto nref = size_t(s.matcher->reference_features());
+  DeadlineWatch watch(deadline);
   auto fit = [&](int, size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
+    size_t i = b;
+    for (; i < e && !watch.stop(i - b); ++i) {
       const cv::Point c = s.matcher->reference_centre(int(i));
       auto smp = s.fusion.sample(c.x, c.y);
       s.ref_valid[i] = smp.ok();
       if (smp) s.ref_samples[i] = *smp;
     }
+    watch.finished(i - b);
   };
   s.matcher->pool().run(nref, fit);
+  if (watch.stopped()) return time_limit(deadline, "the D fits", watch, nref, "reference features");
   s.ref_camera = ref.meta->camera;
   s.ref_sensors = ref.meta->sensors;
   s.has_reference = true;
@@ -177,7 +194,7 @@ analysis::SummaryStats column_stats(const core::BoundedVector<displacement::Poin
 
 }  // namespace
 
-Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult& out) {
+Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult& out, const Deadline& deadline) {
   State& s = *s_;
   if (!s.has_reference) return fail(PipelineError::NoReference, "no reference epoch set");
   if (auto st = check_input(cur, cfg_.capacities, "current"); !st) return st;
@@ -194,31 +211,36 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
     return fail(PipelineError::Fusion, strprintf("current epoch %s (%s): %s", eid, cur.meta->scan_file.c_str(),
                                                  st.message().c_str()));
   out.times.fusion_s = seconds_since(t_start);
+  if (deadline.expired()) return time_limit(deadline, "fusion");
 
   const auto t_match = Clock::now();
   const auto& cam = cur.meta->camera;
   if (auto st = s.matcher->match(*cur.grey, feature_mask(s.fusion.roi(), cur.roi, s.mask), s.matches,
-                                out.match_stats);
-      !st)
+                                out.match_stats, deadline);
+      !st) {
+    if (st.code() == matching::MatchError::TimeLimit) return fail(PipelineError::TimeLimit, st.message());
     return fail(PipelineError::Matching, strprintf("current epoch %s (%s): %s", eid, cur.meta->image_file.c_str(),
                                                    st.message().c_str()));
+  }
   out.times.matching_s = seconds_since(t_match);
 
   const auto t_disp = Clock::now();
   const geometry::Vec3& c_ref = s.ref_camera.center();
   const geometry::Vec3& c_cur = cam.center();
   // D of the matches in the current epoch, split over the matcher's threads
+  DeadlineWatch watch(deadline);
   auto fit = [&](int, size_t b, size_t e) {
-    for (size_t i = b; i < e; ++i) {
+    size_t i = b;
+    for (; i < e && !watch.stop(i - b); ++i) {
       const matching::Match& m = s.matches[i];
       s.cur_valid[i] = 0;
       if (!s.ref_valid[size_t(m.id)]) continue;
-      auto smp = s.fusion.sample(m.cur_u, m.cur_v);
-      s.cur_valid[i] = smp.ok();
-      if (smp) s.cur_samples[i] = *smp;
+      s.cur_valid[i] = s.fusion.try_sample(m.cur_u, m.cur_v, s.cur_samples[i]);
     }
+    watch.finished(i - b);
   };
   s.matcher->pool().run(s.matches.size(), fit);
+  if (watch.stopped()) return time_limit(deadline, "the D fits", watch, s.matches.size(), "matches");
   for (size_t i = 0; i < s.matches.size(); ++i) {
     const matching::Match& m = s.matches[i];
     const size_t id = size_t(m.id);

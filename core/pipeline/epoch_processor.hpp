@@ -9,12 +9,20 @@
 //   local consistency, sub-pixel refinement), D of each match in both epochs from robust
 //   local plane fits, 3D points, displacements, covariances, significance, summary
 //   statistics, LVDT comparison.
+// Both take a core::Deadline: checked after the stages (fusion, detection, descriptor
+// matching, interpolation) and every 64 items of the refinement and D-fit loops (the 3D
+// points and statistics that follow take milliseconds); once it has passed they stop with
+// PipelineError::TimeLimit, "time limit <ms> ms reached after <stage>" or "... in <stage>
+// after N of M features". A deadline
+// that does not pass changes no result. After a stop the processor takes the next epoch
+// (a stopped set_reference() leaves no reference).
 //
 // All buffers are reserved in the constructor from the capacities; processing an epoch
 // does not grow the heap (OpenCV's internal temporaries aside, measured by scripts/bench).
 #include <memory>
 #include <opencv2/core.hpp>
 
+#include "core/common/deadline.hpp"
 #include "core/fusion/depth_fusion.hpp"
 #include "core/io/epoch_bundle.hpp"
 #include "core/io/point_cloud.hpp"
@@ -29,6 +37,7 @@ enum class PipelineError {
   Fusion,         // the scan does not cover the image, capacity ...
   Matching,       // no features, no matches, OpenCV error
   NoDisplacements,  // matches exist but none has a valid D in both epochs
+  TimeLimit,      // the deadline passed; the message names the stage
 };
 const char* to_string(PipelineError e);
 
@@ -53,8 +62,8 @@ class EpochProcessor {
   explicit EpochProcessor(const ProcessorConfig& cfg);
   ~EpochProcessor();
 
-  Status<PipelineError> set_reference(const EpochInput& ref);
-  Status<PipelineError> process(const EpochInput& cur, EpochResult& out);
+  Status<PipelineError> set_reference(const EpochInput& ref, const Deadline& deadline = {});
+  Status<PipelineError> process(const EpochInput& cur, EpochResult& out, const Deadline& deadline = {});
   // Start-up: reserves a result's buffers to the capacities.
   void reserve(EpochResult& r) const;
 

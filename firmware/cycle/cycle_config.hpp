@@ -19,8 +19,8 @@ struct CycleSettings {
   std::chrono::milliseconds acquire{120000};      // then until the scan's bundle is taken
   std::chrono::milliseconds import_poll{20};
   std::chrono::milliseconds lvdt{500};            // one reading (the LVDT driver's timeout)
-  std::chrono::milliseconds process{300000};      // checked after the step (it cannot be cut)
-  std::chrono::milliseconds persist{30000};       // checked after the step
+  std::chrono::milliseconds process{300000};      // cut short (core::Deadline in the pipeline)
+  std::chrono::milliseconds persist{30000};       // cut short: SQLite interrupted, raw copy stopped
   std::chrono::milliseconds uplink{10000};        // MQTT connect and acknowledgements
   // An alarm needs at least this many significant points beyond dh_limit_mm (and this
   // fraction of the accepted points): one mismatched feature must not raise it.
@@ -30,7 +30,7 @@ struct CycleSettings {
 
   // The limit a step is checked against after it ran (0 = the step keeps its own deadline).
   std::chrono::milliseconds limit(CycleState s) const {
-    return s == CycleState::Wake ? wake : s == CycleState::Persist ? persist : std::chrono::milliseconds(0);
+    return s == CycleState::Wake ? wake : std::chrono::milliseconds(0);
   }
 };
 

@@ -1,11 +1,16 @@
 #include "firmware/cycle/epoch_cycle.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <utility>
+
+#include "core/common/directory.hpp"
+#include "core/common/strings.hpp"
 
 #include "core/io/image_file.hpp"
 #include "core/report/displacement_table.hpp"
@@ -18,6 +23,14 @@ using console::ControlError;
 using core::fail;
 
 namespace {
+
+// A deadline `limit` after `start` on the step clock (none for a limit of 0).
+core::Deadline step_deadline(const hal::clock::Clock& clock, hal::clock::TimePoint start,
+                             std::chrono::milliseconds limit) {
+  if (limit.count() <= 0) return {};
+  const auto now = [](const void* c) { return static_cast<const hal::clock::Clock*>(c)->now().time_since_epoch(); };
+  return core::Deadline::at(start.time_since_epoch() + limit, limit, now, &clock);
+}
 
 ControlError from_instrument(hal::instrument::InstrumentError e) {
   using hal::instrument::InstrumentError;
@@ -32,6 +45,19 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// One LVDT reading with the sensor powered for it: sensor_power on, the warm-up, the
+// reading (power_down() switches it off again; a board without the line reads at once).
+core::Result<hal::sensor::Displacement, hal::sensor::SensorError> read_powered(const CycleDevices& d,
+                                                                              std::chrono::milliseconds warmup) {
+  if (d.sensor_power) {
+    if (auto st = d.sensor_power->set(true); !st) return fail(hal::sensor::SensorError::Io, "sensor_power: " + st.message());
+    d.step_clock->sleep_for(warmup);
+  }
+  auto r = d.lvdt->read();
+  if (d.sensor_power) (void)d.sensor_power->set(false);  // a failure shows at power down
+  return r;
 }
 
 }  // namespace
@@ -63,6 +89,8 @@ core::Status<CycleError> EpochCycle::start() {
   wire_summary_.appliance_id = config_.appliance_id;
   wire_summary_.software_version = "rgbdmon";
   meta_.sensors.reserve(8);
+  event_.time.reserve(32);
+  event_.message.reserve(512);
   station_.points.reserve(config_.control_points.size());
   last_.record.time.reserve(32);
   last_.record.status.reserve(16);
@@ -101,23 +129,25 @@ void EpochCycle::iso_time(std::string& out) const {
   out = buf;
 }
 
-void EpochCycle::record_event(const char* level, const std::string& message) {
-  storage::EventRecord e;
+void EpochCycle::record_event(const char* level, std::string_view message) {
+  storage::EventRecord& e = event_;
   iso_time(e.time);
   e.level = level;
   e.source = "cycle";
-  e.message = message;
+  e.message.assign(message);
   if (auto st = db_.add_event(e); !st) std::fprintf(stderr, "rgbdmon run: event not stored: %s\n", st.message().c_str());
 }
 
 EpochCycle::Step EpochCycle::enter(CycleState s) {
   if (between_steps_) between_steps_();
+  if (dev_.watchdog)
+    if (auto st = dev_.watchdog->kick(); !st) record_event("warn", "watchdog: " + st.message());
   state_ = s;
+  step_start_ = dev_.step_clock->now();  // the steps' limits count from here
   if (trace_) trace_(to_string(s));
-  const auto t0 = dev_.step_clock->now();
   Step st = run_step(s);
-  const auto limit = t_.limit(s);  // steps that cannot be cut short are checked afterwards
-  if (st && limit.count() > 0 && dev_.step_clock->now() - t0 > limit)
+  const auto limit = t_.limit(s);  // a step that is not cut short is checked afterwards
+  if (st && limit.count() > 0 && dev_.step_clock->now() - step_start_ > limit)
     return fail(ControlError::Timeout, "took longer than " + std::to_string(limit.count()) + " ms");
   return st;
 }
@@ -179,6 +209,10 @@ const EpochSummary& EpochCycle::run_epoch_now() {
     auto st = enter(s);
     if (st) continue;
     const std::string reason = std::string(to_string(s)) + ": " + st.message();
+    if (s == CycleState::Persist && st.code() == ControlError::Timeout && begun) {
+      discard_epoch(reason);
+      continue;
+    }
     record_event("error", reason);
     if (s == CycleState::Persist) fail_stored_epoch(reason);
   }
@@ -206,19 +240,42 @@ void EpochCycle::commit_epoch(bool in_transaction) {
     if (auto st = dev_.uplink->service(now_ms()); !st) record_event("error", "queue: alarm not sent yet: " + st.message());
 }
 
+void EpochCycle::mark_failed(const std::string& reason) {
+  auto& rec = last_.record;
+  rec.reason = rec.status == "ok" ? reason : rec.reason + "; " + reason;
+  rec.status = "failed";
+}
+
 void EpochCycle::fail_stored_epoch(const std::string& reason) {
   auto& rec = last_.record;
   if (rec.id == 0) return;  // not stored at all: the event (or stderr) is all there is
-  rec.reason = rec.status == "ok" ? reason : rec.reason + "; " + reason;
-  rec.status = "failed";
+  mark_failed(reason);
   if (auto st = db_.update_epoch(rec); !st)
     std::fprintf(stderr, "rgbdmon run: epoch %lld not marked failed: %s\n", (long long)rec.id, st.message().c_str());
 }
 
+void EpochCycle::discard_epoch(const std::string& reason) {
+  auto& rec = last_.record;
+  db_.rollback();  // the epoch's rows, results, reference setting and events of persist
+  if (rec.id > 0) {
+    if (auto st = ring_.remove(rec.id); !st)
+      std::fprintf(stderr, "rgbdmon run: raw files of epoch %lld not removed: %s\n", (long long)rec.id, st.message().c_str());
+    core::PathBuffer reports;
+    reports.format("%s/reports/%lld", data_dir_.c_str(), (long long)rec.id);
+    if (reports.ok()) (void)core::remove_tree(reports.c_str());
+  }
+  mark_failed(reason);
+  last_.reference = false;
+  processed_ = false;  // nothing of its results is stored, none is queued
+  rec.id = 0;
+  if (auto id = db_.add_epoch(rec)) rec.id = *id;
+  else std::fprintf(stderr, "rgbdmon run: failed epoch not stored (%s): %s\n", reason.c_str(), id.message().c_str());
+  record_event("error", reason);
+}
+
 void EpochCycle::drop_bundle() {
   if (bundle_.empty()) return;
-  std::error_code ec;
-  fs::remove_all(bundle_, ec);
+  core::remove_tree(bundle_.c_str());
   bundle_.clear();
 }
 
@@ -232,6 +289,13 @@ void EpochCycle::sleep_until_next() {
 
 EpochCycle::Step EpochCycle::wake() {
   if (dev_.on_wake) dev_.on_wake(epochs_run_);
+  if (dev_.status_led)
+    if (auto st = dev_.status_led->set(true); !st) record_event("warn", "status_led: " + st.message());
+  if (dev_.wake_in) {  // high = the technician's button (or a wake source) is active
+    auto level = dev_.wake_in->get();
+    if (!level) record_event("warn", "wake_in: " + level.message());
+    else if (*level) record_event("info", "wake: the wake input is active");
+  }
   // ISO 8601 UTC times compare as text. The cycle's clock is monotonic; the time base comes
   // from the wall clock at start-up, which may have been set back (RTC lost, NTP step).
   if (!last_epoch_time_.empty() && last_.record.time < last_epoch_time_)
@@ -327,8 +391,8 @@ EpochCycle::Step EpochCycle::acquire() {
     if (!got) return fail(ControlError::Failed, got.message());
     if (*got) {
       drop_bundle();  // a re-measurement replaces the first bundle
-      bundle_ = **got;
-      return load_bundle(bundle_);
+      bundle_.assign(**got);
+      return load_bundle(bundle_.view());
     }
     if (dev_.step_clock->now() > deadline) {
       std::string why = "no complete bundle in " + dev_.importer->config().watch_dir.string() + " within " +
@@ -340,20 +404,20 @@ EpochCycle::Step EpochCycle::acquire() {
   }
 }
 
-EpochCycle::Step EpochCycle::load_bundle(const fs::path& dir) {
-  auto meta = core::io::read_epoch_meta(dir);
-  if (!meta) return fail(ControlError::Failed, meta.message());
-  meta_ = std::move(meta.value());
-  if (auto st = image_reader_.read(meta_.image_file, grey_); !st) return fail(ControlError::Failed, st.message());
+EpochCycle::Step EpochCycle::load_bundle(std::string_view dir) {
+  if (auto st = meta_reader_.read(dir, meta_); !st) return fail(ControlError::Failed, st.message());
+  if (auto st = image_reader_.read(meta_reader_.image_file().c_str(), grey_); !st)
+    return fail(ControlError::Failed, st.message());
   cloud_.origin = meta_.station;
-  if (auto st = core::io::read_point_cloud(meta_.scan_file, cloud_); !st) return fail(ControlError::Failed, st.message());
+  if (auto st = core::io::read_point_cloud(meta_reader_.scan_file().c_str(), cloud_); !st)
+    return fail(ControlError::Failed, st.message());
   return {};
 }
 
 EpochCycle::Step EpochCycle::read_sensor() {
   lvdt_mm_.reset();
   if (!dev_.lvdt) return {};
-  auto r = dev_.lvdt->read();
+  auto r = read_powered(dev_, std::chrono::milliseconds(config_.lvdt.warmup_ms));
   using hal::sensor::SensorError;
   if (r) {
     lvdt_mm_ = r->mm;
@@ -371,15 +435,17 @@ EpochCycle::Step EpochCycle::read_sensor() {
 
 EpochCycle::Step EpochCycle::process() {
   const core::pipeline::EpochInput in{&meta_, &grey_, &cloud_, nullptr};
+  const core::Deadline deadline = step_deadline(*dev_.step_clock, step_start_, t_.process);
+  const auto failed = [](const core::Status<core::pipeline::PipelineError>& st) {
+    return fail(st.code() == core::pipeline::PipelineError::TimeLimit ? ControlError::Timeout : ControlError::Failed,
+                st.message());
+  };
   if (reference_id_ == 0) {
-    if (auto st = processor_->set_reference(in); !st) return fail(ControlError::Failed, st.message());
+    if (auto st = processor_->set_reference(in, deadline); !st) return failed(st);
     last_.reference = true;
     return {};
   }
-  const auto t0 = dev_.step_clock->now();
-  if (auto st = processor_->process(in, result_); !st) return fail(ControlError::Failed, st.message());
-  if (dev_.step_clock->now() - t0 > t_.process)
-    record_event("warn", "process: took longer than " + std::to_string(t_.process.count()) + " ms");
+  if (auto st = processor_->process(in, result_, deadline); !st) return failed(st);
   processed_ = true;
   last_.record.features = std::int64_t(result_.points.size());
   last_.record.mean_dh_mm = result_.dh.mean;
@@ -403,29 +469,42 @@ void EpochCycle::count_alarm_candidates() {
 EpochCycle::Step EpochCycle::evaluate_alarm() {
   if (!processed_ || !last_.record.significant) return {};
   // Re-measure once: image + scan, LVDT and processing again; the alarm needs both.
-  record_event("warn", "alarm: " + std::to_string(last_.significant) + " significant points beyond " +
-                           fmt("%.2f mm", config_.alarm_dh_limit_mm) + "; re-measuring to confirm");
+  char msg[128];  // the alarm path makes no allocation either
+  std::snprintf(msg, sizeof msg, "alarm: %d significant points beyond %.2f mm; re-measuring to confirm",
+                last_.significant, config_.alarm_dh_limit_mm);
+  record_event("warn", msg);
   last_.remeasured = true;
   for (CycleState s : {CycleState::Acquire, CycleState::ReadLvdt, CycleState::Process})
     if (auto st = enter(s); !st) return st;
   state_ = CycleState::EvaluateAlarm;
   if (!last_.record.significant) return {};
   last_.record.alarm = true;
-  record_event("error", "alarm: confirmed, max |dh| " + fmt("%.2f mm", last_.max_abs_dh_mm));
+  std::snprintf(msg, sizeof msg, "alarm: confirmed, max |dh| %.2f mm", last_.max_abs_dh_mm);
+  record_event("error", msg);
   if (dev_.alarm_out)
     if (auto st = dev_.alarm_out->set(true); !st) return fail(ControlError::Device, st.message());
   return {};
 }
 
 EpochCycle::Step EpochCycle::persist() {
-  // The bundle leaves the import store whatever happens: the ring is the only raw store.
-  struct DropBundle {
+  // The step's limit: SQLite's statements are interrupted and the raw-file copy stops once
+  // it has passed (run_epoch_now() then rolls the epoch back: discard_epoch()). The bundle
+  // leaves the import store whatever happens: the ring is the only raw store.
+  persist_deadline_ = step_deadline(*dev_.step_clock, step_start_, t_.persist);
+  db_.set_deadline(&persist_deadline_);
+  struct Done {
     EpochCycle* c;
-    ~DropBundle() { c->drop_bundle(); }
-  } drop{this};
+    ~Done() {
+      c->db_.set_deadline(nullptr);
+      c->drop_bundle();
+    }
+  } done{this};
+  const auto failed = [this](const std::string& why) {
+    return fail(persist_deadline_.expired() ? ControlError::Timeout : ControlError::Failed, why);
+  };
   auto& rec = last_.record;
   auto id = db_.add_epoch(rec);
-  if (!id) return fail(ControlError::Failed, id.message());
+  if (!id) return failed(id.message());
   rec.id = *id;
   if (processed_) {
     rows_.clear();
@@ -434,27 +513,27 @@ EpochCycle::Step EpochCycle::persist() {
       rows_.push_back({p.id, p.ref_u, p.ref_v, p.cur_u, p.cur_v, p.d_mm.x(), p.d_mm.y(), p.d_mm.z(), p.d3d_mm,
                        p.sigma_dh_mm});
     }
-    if (auto st = db_.add_results(rec.id, rows_); !st) return fail(ControlError::Failed, st.message());
-    if (t_.reports) {
-      const fs::path dir = data_dir_ / "reports" / std::to_string(rec.id);
-      std::error_code ec;
-      fs::create_directories(dir, ec);
-      if (auto st = core::report::write_displacements_csv(dir / "displacements.csv", result_); !st)
-        return fail(ControlError::Failed, st.message());
-      if (auto st = core::report::write_vector_plot(dir / "vectors.png", grey_, result_); !st)
-        return fail(ControlError::Failed, st.message());
+    if (auto st = db_.add_results(rec.id, rows_); !st) return failed(st.message());
+    if (t_.reports) {  // data/reports/<id>/, paths on the stack
+      if (persist_deadline_.expired())
+        return failed("time limit " + std::to_string(t_.persist.count()) + " ms reached before the reports");
+      core::PathBuffer dir, file;
+      dir.format("%s/reports/%lld", data_dir_.c_str(), (long long)rec.id);
+      if (const int err = dir.ok() ? core::make_directories(dir.c_str()) : ENAMETOOLONG)
+        return failed(core::strprintf("%s/reports: cannot create the epoch's folder: %s", data_dir_.c_str(),
+                                      std::strerror(err)));
+      file.join(dir.view(), "displacements.csv");
+      if (auto st = core::report::write_displacements_csv(file.c_str(), result_); !st) return failed(st.message());
+      file.join(dir.view(), "vectors.png");
+      if (auto st = core::report::write_vector_plot(file.c_str(), grey_, result_); !st) return failed(st.message());
     }
   }
   if (!bundle_.empty()) {
     if (trace_) trace_("raw files");
-    std::error_code ec;
-    for (const auto& f : fs::directory_iterator(bundle_, ec))
-      if (f.is_regular_file(ec))
-        if (auto st = ring_.store_file(rec.id, f.path().filename().string(), f.path()); !st)
-          return fail(ControlError::Failed, st.message());
+    if (auto st = ring_.store_dir(rec.id, bundle_.c_str(), persist_deadline_); !st) return failed(st.message());
   }
   if (last_.reference && rec.status == "ok") {
-    if (auto st = db_.set_reference(rec.id); !st) return fail(ControlError::Failed, st.message());
+    if (auto st = db_.set_reference(rec.id); !st) return failed(st.message());
     reference_id_ = rec.id;
     ring_.protect(rec.id);
     record_event("info", "reference: epoch " + std::to_string(rec.id) + " is the reference");
@@ -499,13 +578,15 @@ EpochCycle::Step EpochCycle::queue() {
 }
 
 EpochCycle::Step EpochCycle::power_down() {
-  if (auto st = dev_.instrument_power->set(false); !st) return fail(ControlError::Device, st.message());
+  for (auto* line : {dev_.instrument_power, dev_.sensor_power, dev_.status_led})
+    if (line)
+      if (auto st = line->set(false); !st) return fail(ControlError::Device, st.message());
   return {};
 }
 
 EpochCycle::Step EpochCycle::load_reference(std::int64_t id) {
   if (!ring_.has(id)) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": no raw files in " + ring_.epoch_dir(id).string());
-  if (auto st = load_bundle(ring_.epoch_dir(id)); !st) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": " + st.message());
+  if (auto st = load_bundle(ring_.epoch_dir(id).native()); !st) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": " + st.message());
   const core::pipeline::EpochInput in{&meta_, &grey_, &cloud_, nullptr};
   if (auto st = processor_->set_reference(in); !st) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": " + st.message());
   reference_id_ = id;
@@ -550,7 +631,7 @@ core::Result<std::vector<console::LvdtValue>, ControlError> EpochCycle::read_lvd
   if (state_ != CycleState::Sleeping) return fail(ControlError::Busy, std::string("epoch cycle is in step ") + to_string(state_));
   std::vector<console::LvdtValue> out(1);
   out[0].id = dev_.lvdt_id;
-  auto r = dev_.lvdt->read();
+  auto r = read_powered(dev_, std::chrono::milliseconds(config_.lvdt.warmup_ms));
   using hal::sensor::SensorError;
   if (r) {
     out[0].mm = r->mm;

@@ -20,7 +20,15 @@
 // stored as failed (or flagged), the instrument is powered down and the next epoch starts
 // afresh; after an instrument timeout the next wake power-cycles it. A failing persist
 // (raw quota, disk full) marks the already stored epoch failed; the taken bundle is removed
-// from the import store in every case. An epoch time before the previous epoch's (the wall
+// from the import store in every case.
+// Time limits (CycleSettings, on the step clock): the instrument's steps carry deadlines;
+// processing is cut short by a core::Deadline (core::pipeline::EpochProcessor checks it
+// between its stages and in its loops: "process: time limit <ms> ms reached ..."); persist
+// interrupts SQLite (Storage::set_deadline) and stops the raw-file copy once its limit has
+// passed, then rolls the whole transaction back, removes the epoch's raw files and reports
+// and stores the epoch again as a failed row of its own ("persist: time limit ..."; on
+// stderr when even that fails). Wake waits on nothing (GPIO writes and reads, the board's
+// on_wake hook) and is checked after it ran. An epoch time before the previous epoch's (the wall
 // clock was set back before start-up) is a warning event.
 // It also answers the console (firmware::console::ApplianceControl); between steps the
 // owner's between_steps hook (e.g. ConsoleServer::poll_once) runs.
@@ -32,8 +40,11 @@
 #include <string>
 #include <vector>
 
+#include "core/common/deadline.hpp"
 #include "core/config/config.hpp"
+#include "core/common/path_buffer.hpp"
 #include "core/io/epoch_bundle.hpp"
+#include "core/io/epoch_meta_reader.hpp"
 #include "core/io/image_file.hpp"
 #include "core/io/point_cloud.hpp"
 #include "core/pipeline/epoch_processor.hpp"
@@ -79,6 +90,9 @@ class EpochCycle final : public console::ApplianceControl {
   // and "committed <id>" once the epoch is durable (rgbdmon run prints them with
   // RGBDMON_TRACE=1: the power-loss test kills the appliance at these marks).
   void set_trace(std::function<void(const char*)> f) { trace_ = std::move(f); }
+  // The step limits, retries and alarm support from the next step on (start() reserved the
+  // buffers already).
+  void set_settings(const CycleSettings& s) { t_ = s; }
   // Wall time of schedule clock zero (ISO 8601 UTC times of the epochs count from it).
   void set_time_base(std::int64_t unix_seconds) { time_base_s_ = unix_seconds; }
   // The appliance's time (UTC ms): the time base plus the schedule clock (simulated on the
@@ -118,14 +132,19 @@ class EpochCycle final : public console::ApplianceControl {
 
   Step enter(CycleState s);  // runs the step of s (with the between-steps hook first)
   Step run_step(CycleState s);
-  void record_event(const char* level, const std::string& message);
+  void record_event(const char* level, std::string_view message);
   void iso_time(std::string& out) const;
   Step measure_control_points();  // into station_
-  Step load_bundle(const std::filesystem::path& dir);
+  Step load_bundle(std::string_view dir);
   Step load_reference(std::int64_t id);
   void count_alarm_candidates();
-  // After a failed persist: the stored epoch becomes "failed" with the reason (appended).
+  // The summary becomes "failed" with the reason (appended to an earlier one).
+  void mark_failed(const std::string& reason);
+  // After a failed persist: the stored epoch becomes "failed" with the reason.
   void fail_stored_epoch(const std::string& reason);
+  // After persist ran out of time: its transaction rolled back, the raw files and reports
+  // removed, the epoch stored again as a failed row (no results) and the event recorded.
+  void discard_epoch(const std::string& reason);
   void drop_bundle();  // removes the taken bundle from the import store
   // The end of persist + queue: commits them, then sends a confirmed alarm.
   void commit_epoch(bool in_transaction);
@@ -136,6 +155,8 @@ class EpochCycle final : public console::ApplianceControl {
   storage::RawRing& ring_;
   std::filesystem::path data_dir_;
   CycleSettings t_;
+  hal::clock::TimePoint step_start_{};  // of the running step, on the step clock
+  core::Deadline persist_deadline_;     // the persist step's (Storage::set_deadline points at it)
   std::function<void()> between_steps_;
   std::function<void(const char*)> trace_;
 
@@ -148,11 +169,13 @@ class EpochCycle final : public console::ApplianceControl {
 
   core::pipeline::ProcessorConfig proc_cfg_;
   std::unique_ptr<core::pipeline::EpochProcessor> processor_;
-  core::io::EpochMeta meta_;
+  core::io::EpochMeta meta_;  // its paths stay empty: the files are meta_reader_'s
+  core::io::EpochMetaReader meta_reader_;
+  storage::EventRecord event_;  // its strings reserved in start(): an event costs no allocation
   core::io::GreyImageReader image_reader_;
   cv::Mat grey_;
   core::io::PointCloud cloud_;
-  std::filesystem::path bundle_;  // the bundle taken this epoch (in the import store)
+  core::PathBuffer bundle_;  // the bundle taken this epoch (in the import store)
   std::optional<double> lvdt_mm_;
   std::string lvdt_state_;
   core::pipeline::EpochResult result_;

@@ -1,0 +1,1 @@
+rgbdmon_test(core_pipeline_deadline_test SOURCES deadline_test.cpp LIBS core_pipeline hal_sim core_io)

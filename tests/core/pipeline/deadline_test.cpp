@@ -1,0 +1,125 @@
+// EpochProcessor under a time limit (core/common/deadline.hpp): a far deadline changes
+// nothing in the results (the same displacements, bit for bit, as without one); an expired
+// one stops set_reference() and process() with PipelineError::TimeLimit naming the limit and
+// the stage, and the processor is usable again with the next epoch. The simulated beam at a
+// small size (648 x 486, 40k scan points), through the files as in the field.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "core/common/deadline.hpp"
+#include "core/io/epoch_bundle.hpp"
+#include "core/io/image_file.hpp"
+#include "core/io/point_cloud.hpp"
+#include "core/pipeline/epoch_processor.hpp"
+#include "hal/sim/simulator.hpp"
+
+namespace fs = std::filesystem;
+using core::pipeline::PipelineError;
+
+namespace {
+
+struct Loaded {
+  core::io::EpochMeta meta;
+  cv::Mat grey;
+  core::io::PointCloud cloud{80000};
+  core::pipeline::EpochInput input() const { return {&meta, &grey, &cloud, nullptr}; }
+};
+
+class ProcessorDeadline : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("rgbdmon-deadline-" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    hal::sim::SimConfig sc;
+    sc.width = 648;
+    sc.height = 486;
+    sc.pixel_angle_arcsec = 73.2;
+    sc.scan_points = 40000;
+    sc.loads_mm = {0, 6.0};
+    hal::sim::Simulator sim(sc);
+    std::vector<hal::sim::EpochReport> reports;
+    ASSERT_TRUE(sim.run(dir_, reports).ok());
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  void SetUp() override {
+    load("epoch-00", ref_);
+    load("epoch-01", cur_);
+    cfg_.capacities.max_width = 648;
+    cfg_.capacities.max_height = 486;
+    cfg_.capacities.max_points = 80000;
+    cfg_.matcher.max_features = 5000;
+    cfg_.matcher.threads = 2;
+  }
+  static void load(const char* name, Loaded& e) {
+    auto m = core::io::read_epoch_meta(dir_ / name);
+    ASSERT_TRUE(m.ok()) << m.message();
+    e.meta = *m;
+    ASSERT_TRUE(core::io::read_grey_image(e.meta.image_file, e.grey).ok());
+    e.cloud.origin = e.meta.station;
+    auto st = core::io::read_point_cloud(e.meta.scan_file, e.cloud);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+
+  static fs::path dir_;
+  core::pipeline::ProcessorConfig cfg_;
+  Loaded ref_, cur_;
+};
+
+fs::path ProcessorDeadline::dir_;
+
+TEST_F(ProcessorDeadline, AFarDeadlineGivesTheSameDisplacements) {
+  core::pipeline::EpochProcessor plain(cfg_), limited(cfg_);
+  core::pipeline::EpochResult a, b;
+  plain.reserve(a);
+  limited.reserve(b);
+  const auto far = core::Deadline::after(std::chrono::minutes(10));
+  ASSERT_TRUE(plain.set_reference(ref_.input()).ok());
+  ASSERT_TRUE(limited.set_reference(ref_.input(), far).ok());
+  auto sa = plain.process(cur_.input(), a);
+  ASSERT_TRUE(sa.ok()) << sa.message();
+  auto sb = limited.process(cur_.input(), b, far);
+  ASSERT_TRUE(sb.ok()) << sb.message();
+  ASSERT_GT(a.points.size(), 100u);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    const auto &p = a.points[i], &q = b.points[i];
+    ASSERT_EQ(p.id, q.id) << i;
+    ASSERT_EQ(p.cur_u, q.cur_u) << i;
+    ASSERT_EQ(p.cur_v, q.cur_v) << i;
+    ASSERT_EQ(p.d_mm.x(), q.d_mm.x()) << i;
+    ASSERT_EQ(p.d_mm.y(), q.d_mm.y()) << i;
+    ASSERT_EQ(p.d_mm.z(), q.d_mm.z()) << i;
+    ASSERT_EQ(p.sigma_dh_mm, q.sigma_dh_mm) << i;
+  }
+  EXPECT_EQ(a.dh.mean, b.dh.mean);
+  EXPECT_EQ(a.match_stats.accepted, b.match_stats.accepted);
+}
+
+TEST_F(ProcessorDeadline, AnExpiredDeadlineStopsWithTheLimitAndTheStageThenTheNextEpochRuns) {
+  core::pipeline::EpochProcessor proc(cfg_);
+  core::pipeline::EpochResult r;
+  proc.reserve(r);
+  const auto expired = core::Deadline::after(std::chrono::milliseconds(0));
+
+  auto st = proc.set_reference(ref_.input(), expired);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.code(), PipelineError::TimeLimit);
+  EXPECT_EQ(st.message().rfind("time limit 0 ms reached after fusion", 0), 0u) << st.message();
+
+  ASSERT_TRUE(proc.set_reference(ref_.input()).ok()) << "a stopped reference leaves the processor usable";
+  st = proc.process(cur_.input(), r, expired);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.code(), PipelineError::TimeLimit);
+  EXPECT_EQ(st.message().rfind("time limit 0 ms reached after fusion", 0), 0u) << st.message();
+
+  st = proc.process(cur_.input(), r, core::Deadline::after(std::chrono::minutes(10)));
+  ASSERT_TRUE(st.ok()) << st.message();
+  EXPECT_GT(r.points.size(), 100u);
+}
+
+}  // namespace
