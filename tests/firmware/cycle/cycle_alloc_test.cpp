@@ -5,9 +5,9 @@
 // simulated devices (hal::sim::SimulationScope: the simulated beam rendering and exporting
 // its bundle in this process, the simulated instrument, LVDT and GPIO threads).
 // Asserted after warm-up (epochs 1 and 2: the reference, the first processed epoch): the
-// own code's allocations per step of an epoch are exactly kOwnPerStep below (0 except the
-// steps named there), and the live heap does not grow from one epoch to the next. The
-// other sources are printed as figures.
+// own code makes no operator new and no malloc-family call in any step of an epoch, and the
+// live heap does not grow from one epoch to the next. The other sources are printed as
+// figures.
 // RGBDMON_ALLOC_TRACE=1 prints a backtrace of every own allocation in the measured epochs
 // (resolve the exe offsets with addr2line -f -C -e firmware_cycle_alloc_test).
 #include <gtest/gtest.h>
@@ -29,34 +29,10 @@ using bench::AllocSource;
 
 constexpr int kStates = int(cycle::CycleState::PowerDown) + 1;
 
-// The own allocations (operator new + malloc family) per step of one epoch after warm-up
-// that are not removed yet, exactly; every other step makes none.
-size_t expected_own(cycle::CycleState s) {
-  switch (s) {
-    // TermiosSerialPort sees the hang-up of the power-cycled instrument and reopens it;
-    // lost() builds the error message (two std::string) that the reopen then discards.
-    // When the hang-up shows only at the first read (a race with the simulated device),
-    // the GeoCOM attempt's message adds two more and the retry succeeds: see below.
-    case cycle::CycleState::WaitInstrument: return 2;
-    // BundleImporter::poll, two looks: std::filesystem::directory_iterator and a path per
-    // entry, the sorted names, and per look core::io::read_epoch_meta (the JSON tree of
-    // epoch.json, its paths); then load_bundle's read_epoch_meta of the taken bundle.
-    case cycle::CycleState::Acquire: return 306;
-    // core::fusion::DepthFusion::sample: the message (strprintf) of a rejected sample.
-    case cycle::CycleState::Process: return 1;
-    // the reports: fs::path operator/ and create_directories for reports/<id>, fopen's
-    // FILE and buffer of displacements.csv; the raw files: directory_iterator over the
-    // bundle and its paths (RawRing::store_file itself allocates nothing), remove_all.
-    case cycle::CycleState::Persist: return 66;
-    default: return 0;
-  }
-}
-
-// Own allocations (operator new + malloc family) so far.
-size_t own_calls() {
-  const auto c = bench::alloc_counts(AllocSource::Own);
-  return c.news + c.mallocs;
-}
+// Own operator new and malloc-family calls of one step.
+struct OwnCalls {
+  size_t news = 0, mallocs = 0;
+};
 
 TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
   rgbdmon_test::TempDir tmp;
@@ -93,29 +69,31 @@ TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
 
   // Own calls per step: the hook runs before each step; the calls since the last hook
   // belong to the step the cycle is still in (the last step's are added after the epoch).
-  size_t mark = 0;
-  size_t per_state[kStates] = {};
-  cyc.set_between_steps([&] {
-    const size_t now = own_calls();
-    per_state[int(cyc.state())] += now - mark;
+  bench::AllocCounts mark;
+  OwnCalls per_state[kStates] = {};
+  const auto add_since_mark = [&](cycle::CycleState s) {
+    const auto now = bench::alloc_counts(AllocSource::Own);
+    per_state[int(s)].news += now.news - mark.news;
+    per_state[int(s)].mallocs += now.mallocs - mark.mallocs;
     mark = now;
-  });
+  };
+  cyc.set_between_steps([&] { add_since_mark(cyc.state()); });
   constexpr int kWarmUp = 2, kEpochs = 5;
   const bool trace = std::getenv("RGBDMON_ALLOC_TRACE") != nullptr;
   long long live_after[kEpochs] = {};
   for (int i = 0; i < kEpochs; ++i) {
     if (i) cyc.sleep_until_next();
     const bool measured = i >= kWarmUp;
-    std::fill(std::begin(per_state), std::end(per_state), 0);
+    std::fill(std::begin(per_state), std::end(per_state), OwnCalls{});
     bench::alloc_reset();
     bench::alloc_counting(true);
     if (measured && trace) {
       std::fprintf(stderr, "-- epoch %d\n", i + 1);
       bench::alloc_trace_own(true);
     }
-    mark = 0;
+    mark = {};
     const auto& e = cyc.run_epoch_now();
-    per_state[int(cycle::CycleState::PowerDown)] += own_calls() - mark;
+    add_since_mark(cycle::CycleState::PowerDown);
     bench::alloc_trace_own(false);
     bench::alloc_counting(false);
     live_after[i] = bench::alloc_live_bytes();
@@ -127,16 +105,12 @@ TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
       std::printf("  %-32s operator new %6zu  malloc-family %6zu  %10zu bytes\n", bench::to_string(AllocSource(k)),
                   n.news, n.mallocs, n.bytes);
     }
-    std::printf("  own calls per step:");
-    for (int k = 1; k < kStates; ++k)
-      if (per_state[k]) std::printf(" %s %zu", cycle::to_string(cycle::CycleState(k)), per_state[k]);
-    std::printf("\n");
     for (int k = 1; k < kStates; ++k) {
-      const auto step = cycle::CycleState(k);
-      const size_t want = expected_own(step);
-      if (step == cycle::CycleState::WaitInstrument && per_state[k] == want + 2) continue;  // hang-up seen at read
-      EXPECT_EQ(per_state[k], want) << "epoch " << i + 1 << ", step " << cycle::to_string(step)
-                                    << ": own heap allocations changed (RGBDMON_ALLOC_TRACE=1 shows where)";
+      const char* step = cycle::to_string(cycle::CycleState(k));
+      EXPECT_EQ(per_state[k].news, 0u) << "epoch " << i + 1 << ", step " << step
+                                       << ": own operator new calls (RGBDMON_ALLOC_TRACE=1 shows where)";
+      EXPECT_EQ(per_state[k].mallocs, 0u) << "epoch " << i + 1 << ", step " << step
+                                          << ": own malloc-family calls (RGBDMON_ALLOC_TRACE=1 shows where)";
     }
     EXPECT_GT(bench::alloc_counts(AllocSource::Simulation).news, 0u);  // the counter and the scopes work
   }
