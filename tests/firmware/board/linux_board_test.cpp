@@ -2,7 +2,9 @@
 // simulated devices' pseudo-terminals, opened by the product's drivers (libserialport,
 // with the test-only pty shim linked in; GeoCOM; Modbus), GPIO lines from the simulated chip
 // or absent ("none"); one epoch of the same EpochCycle runs through it. A device that is
-// missing is one error naming it, in-process and as `rgbdmon run`'s exit status.
+// missing is one error naming it, in-process and as `rgbdmon run`'s exit status. The
+// watchdog and the RTC wake alarm are the real drivers on regular files standing in for
+// /dev/watchdog and /sys/class/rtc/rtc0/wakealarm (no such devices on the host).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -12,12 +14,14 @@
 #include <fstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/cycle/linux_board.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/simdev/sim_geocom_device.hpp"
 #include "hal/simdev/sim_lvdt.hpp"
+#include "tests/hal/common/read_text.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
@@ -46,6 +50,20 @@ core::config::Config board_config(const fs::path& dir) {
   c.gpio = {"sim", "INSTR_PWR", "none", "none", "none", "none"};
   c.cycle = {5000, 0, 5000, 10000, 5000, 5000, 300, 60000, 10000, 1000};
   return c;
+}
+
+// The instrument's export of one epoch, already in the import directory.
+void export_epoch(const fs::path& to) {
+  hal::sim::SimConfig sc;
+  sc.width = 320;
+  sc.height = 240;
+  sc.pixel_angle_arcsec = 18.3 * 2592 / 320;
+  sc.scan_points = 6000;
+  sc.supersample = 1;
+  sc.loads_mm = {0};
+  ASSERT_TRUE(hal::sim::Simulator::validate(sc));
+  hal::sim::Simulator simulator(sc);
+  ASSERT_TRUE(simulator.write_epoch(0, to));
 }
 
 // The simulated instrument and LVDT behind ptys at <dir>/geocom and <dir>/lvdt.
@@ -86,17 +104,7 @@ TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
   ASSERT_TRUE(mm) << mm.message();
   EXPECT_NEAR(mm->mm, 2.5, 1e-6);
 
-  // The instrument's export of this epoch is already in the import directory.
-  hal::sim::SimConfig sc;
-  sc.width = 320;
-  sc.height = 240;
-  sc.pixel_angle_arcsec = 18.3 * 2592 / 320;
-  sc.scan_points = 6000;
-  sc.supersample = 1;
-  sc.loads_mm = {0};
-  ASSERT_TRUE(hal::sim::Simulator::validate(sc));
-  hal::sim::Simulator simulator(sc);
-  ASSERT_TRUE(simulator.write_epoch(0, dir / "import" / "epoch-0001"));
+  export_epoch(dir / "import" / "epoch-0001");
 
   storage::Storage db;
   ASSERT_TRUE(db.open(data / "rgbdmon.db"));
@@ -116,6 +124,125 @@ TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
   auto n = db.epoch_count();
   ASSERT_TRUE(n);
   EXPECT_EQ(*n, 1);
+}
+
+// What the cycle does with the board's lines, in order ("sensor_power on", "lvdt read", ...).
+struct Log {
+  std::vector<std::string> lines;
+  size_t find(const std::string& what, size_t from = 0) const {
+    for (size_t i = from; i < lines.size(); ++i)
+      if (lines[i] == what) return i;
+    return lines.size();
+  }
+};
+
+class RecordingLine final : public hal::gpio::GpioLine {
+ public:
+  RecordingLine(hal::gpio::GpioLine& inner, std::string name, Log& log) : inner_(inner), name_(std::move(name)), log_(log) {}
+  core::Status<hal::gpio::DeviceError> set(bool v) override {
+    log_.lines.push_back(name_ + (v ? " on" : " off"));
+    return inner_.set(v);
+  }
+  core::Result<bool, hal::gpio::DeviceError> get() override { return inner_.get(); }
+
+ private:
+  hal::gpio::GpioLine& inner_;
+  std::string name_;
+  Log& log_;
+};
+
+class RecordingLvdt final : public hal::sensor::DisplacementSensor {
+ public:
+  RecordingLvdt(hal::sensor::DisplacementSensor& inner, Log& log) : inner_(inner), log_(log) {}
+  core::Result<hal::sensor::Displacement, hal::sensor::SensorError> read() override {
+    log_.lines.push_back("lvdt read");
+    return inner_.read();
+  }
+  const std::string& device() const override { return inner_.device(); }
+
+ private:
+  hal::sensor::DisplacementSensor& inner_;
+  Log& log_;
+};
+
+TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
+  rgbdmon_test::TempDir tmp;
+  const fs::path dir = tmp.file("dev"), data = tmp.file("data");
+  fs::create_directories(dir / "import");
+  fs::create_directories(data);
+  auto cfg = board_config(dir);
+  cfg.gpio = {"sim", "INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"};
+  cfg.lvdt.warmup_ms = 20;
+  cfg.watchdog = {tmp.file("watchdog"), 8};
+  cfg.rtc.wakealarm = tmp.file("wakealarm");
+  std::ofstream(tmp.file("watchdog")).close();
+  std::ofstream(tmp.file("wakealarm")).close();
+  Devices sim(dir, cfg);
+  sim.lvdt.state().set(1.25);
+  {
+    cycle::LinuxBoard board(cfg, data);
+    auto st = board.start();
+    ASSERT_TRUE(st) << st.message();
+    auto dev = board.devices();
+    ASSERT_TRUE(dev.alarm_out && dev.sensor_power && dev.status_led && dev.wake_in && dev.watchdog);
+    auto* chip = board.sim_gpio();
+    ASSERT_NE(chip, nullptr);
+    for (const char* out : {"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT"}) EXPECT_FALSE(chip->level(out)) << out;
+    EXPECT_FALSE(dev.wake_in->set(true));  // an input
+    chip->drive("WAKE_IN", true);          // the technician's button
+    EXPECT_EQ(dev.watchdog->timeout(), std::chrono::seconds(8));
+
+    Log log;
+    RecordingLine sensor(*dev.sensor_power, "sensor_power", log), led(*dev.status_led, "status_led", log);
+    RecordingLvdt lvdt(*dev.lvdt, log);
+    dev.sensor_power = &sensor;
+    dev.status_led = &led;
+    dev.lvdt = &lvdt;
+    export_epoch(dir / "import" / "epoch-0001");
+    storage::Storage db;
+    ASSERT_TRUE(db.open(data / "rgbdmon.db"));
+    storage::RawRing ring;
+    ASSERT_TRUE(ring.open(data / "raw", 64u << 20, 32));
+    cycle::CycleSettings settings = cycle::cycle_settings(cfg);
+    settings.reports = false;
+    cycle::EpochCycle epochs(cfg, dev, db, ring, data, settings);
+    ASSERT_TRUE(epochs.start());
+    std::vector<bool> led_during;  // the LED's level before each step after the wake
+    epochs.set_between_steps([&] { led_during.push_back(chip->level("STATUS_LED")); });
+    const auto& e = epochs.run_epoch_now();
+    EXPECT_EQ(e.record.status, "ok") << e.record.reason;
+    ASSERT_TRUE(e.record.lvdt_mm);
+    EXPECT_NEAR(*e.record.lvdt_mm, 1.25, 1e-6);
+
+    // LED on at the wake, off at power down; the sensor powered around its reading only.
+    const size_t led_on = log.find("status_led on"), on = log.find("sensor_power on"), read = log.find("lvdt read");
+    const size_t off = log.find("sensor_power off", read), led_off = log.find("status_led off");
+    EXPECT_LT(led_on, on);
+    EXPECT_LT(on, read);
+    EXPECT_LT(read, off);
+    EXPECT_LT(off, led_off);
+    EXPECT_LT(led_off, log.lines.size());
+    ASSERT_GE(led_during.size(), 3u);
+    EXPECT_FALSE(led_during[0]);  // before the wake
+    EXPECT_TRUE(led_during[1]);   // power on, after the wake
+    for (const char* out : {"INSTR_PWR", "SENSOR_PWR", "STATUS_LED"}) EXPECT_FALSE(chip->level(out)) << out;
+
+    std::vector<storage::EventRecord> events;
+    ASSERT_TRUE(db.recent_events(20, events));
+    EXPECT_TRUE(std::any_of(events.begin(), events.end(),
+                            [](const auto& ev) { return ev.message == "wake: the wake input is active"; }));
+
+    // One keep-alive before each of the 11 steps, more from the waits; no magic close yet.
+    const std::string kicks = rgbdmon_test::read_text(tmp.file("watchdog"));
+    EXPECT_GE(std::count(kicks.begin(), kicks.end(), 'k'), 11) << kicks;
+    EXPECT_EQ(kicks.find('V'), std::string::npos);
+
+    ASSERT_TRUE(board.set_wake_alarm(1800003600));
+    EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wakealarm")), "1800003600\n");
+  }
+  const std::string bytes = rgbdmon_test::read_text(tmp.file("watchdog"));
+  ASSERT_FALSE(bytes.empty());
+  EXPECT_EQ(bytes.back(), 'V');  // the board's orderly end disarms it
 }
 
 TEST(LinuxBoard, MissingDevicesAreNamed) {
@@ -154,6 +281,15 @@ TEST(LinuxBoard, MissingDevicesAreNamed) {
     EXPECT_FALSE(dev.instrument->capabilities().motorized);
     EXPECT_TRUE(dev.instrument->ping());
     EXPECT_TRUE(dev.instrument_power->set(true));  // absent: nothing to switch
+    EXPECT_EQ(dev.watchdog, nullptr);
+    EXPECT_TRUE(again.set_wake_alarm(1800000000));  // [rtc] wakealarm none: nothing to set
+  }
+  {  // a watchdog device that is not there
+    cfg.watchdog = {(dir / "watchdog").string(), 30};
+    cycle::LinuxBoard board(cfg, data);
+    auto st = board.start();
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.message().rfind("watchdog " + (dir / "watchdog").string() + ": open: ", 0), 0u) << st.message();
   }
 }
 
