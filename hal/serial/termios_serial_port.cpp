@@ -167,8 +167,8 @@ core::Result<size_t, DeviceError> TermiosSerialPort::read(std::span<uint8_t> buf
 }
 
 bool TermiosSerialPort::replaced() const {
-  struct stat now {}, open {};
-  return ::stat(config_.path.c_str(), &now) == 0 && ::fstat(fd_, &open) == 0 && now.st_rdev != open.st_rdev;
+  struct stat named {}, held {};
+  return ::stat(config_.path.c_str(), &named) == 0 && ::fstat(fd_, &held) == 0 && named.st_rdev != held.st_rdev;
 }
 
 core::Status<DeviceError> TermiosSerialPort::flush_input() {
