@@ -46,6 +46,17 @@ Status<PipelineError> time_limit(const Deadline& d, const char* in, const Deadli
                                                   w.done(), n, what));
 }
 
+// The file behind an input's image or scan, for a message: the meta's path, else the one
+// the caller named, else "?".
+std::string image_file_of(const EpochInput& in) {
+  if (!in.meta->image_file.empty()) return in.meta->image_file.string();
+  return in.image_file ? in.image_file : "?";
+}
+std::string scan_file_of(const EpochInput& in) {
+  if (!in.meta->scan_file.empty()) return in.meta->scan_file.string();
+  return in.scan_file ? in.scan_file : "?";
+}
+
 }  // namespace
 
 struct EpochProcessor::State {
@@ -100,7 +111,7 @@ Status<PipelineError> check_input(const EpochInput& in, const fusion::Capacities
     return fail(PipelineError::BadInput,
                 strprintf("%s epoch %s: image is %dx%d but epoch.json camera says %dx%d (%s)", which,
                           in.meta->epoch.c_str(), in.grey->cols, in.grey->rows, cam.width(), cam.height(),
-                          in.meta->image_file.c_str()));
+                          image_file_of(in).c_str()));
   if (cam.width() > cap.max_width || cam.height() > cap.max_height)
     return fail(PipelineError::BadInput, strprintf("%s epoch %s: image %dx%d exceeds the capacity %dx%d", which,
                                                    in.meta->epoch.c_str(), cam.width(), cam.height(),
@@ -128,7 +139,7 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref, const
   s.has_reference = false;
   if (auto st = s.fusion.build(ref.meta->camera, *ref.cloud); !st)
     return fail(PipelineError::Fusion, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
-                                                 ref.meta->scan_file.c_str(), st.message().c_str()));
+                                                 scan_file_of(ref).c_str(), st.message().c_str()));
   if (deadline.expired()) return time_limit(deadline, "fusion");
   // ground sampling distance: the median D over a grid of the image times the pixel angle
   const auto& cam = ref.meta->camera;
@@ -160,7 +171,7 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref, const
 
   if (auto st = s.matcher->prepare_reference(*ref.grey, feature_mask(s.fusion.roi(), ref.roi, s.mask)); !st)
     return fail(PipelineError::Matching, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
-                                                   ref.meta->image_file.c_str(), st.message().c_str()));
+                                                   image_file_of(ref).c_str(), st.message().c_str()));
   if (deadline.expired()) return time_limit(deadline, "the reference features");
   // D of every reference feature, before the fusion's buffers go to the current epochs
   const auto nref = size_t(s.matcher->reference_features());
@@ -208,7 +219,7 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
   const char* eid = cur.meta->epoch.c_str();
 
   if (auto st = s.fusion.build(cur.meta->camera, *cur.cloud); !st)
-    return fail(PipelineError::Fusion, strprintf("current epoch %s (%s): %s", eid, cur.meta->scan_file.c_str(),
+    return fail(PipelineError::Fusion, strprintf("current epoch %s (%s): %s", eid, scan_file_of(cur).c_str(),
                                                  st.message().c_str()));
   out.times.fusion_s = seconds_since(t_start);
   if (deadline.expired()) return time_limit(deadline, "fusion");
@@ -219,7 +230,7 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
                                 out.match_stats, deadline);
       !st) {
     if (st.code() == matching::MatchError::TimeLimit) return fail(PipelineError::TimeLimit, st.message());
-    return fail(PipelineError::Matching, strprintf("current epoch %s (%s): %s", eid, cur.meta->image_file.c_str(),
+    return fail(PipelineError::Matching, strprintf("current epoch %s (%s): %s", eid, image_file_of(cur).c_str(),
                                                    st.message().c_str()));
   }
   out.times.matching_s = seconds_since(t_match);

@@ -55,6 +55,10 @@ struct EpochInput {
   const cv::Mat* grey = nullptr;        // CV_8U, camera size
   const io::PointCloud* cloud = nullptr;
   const cv::Mat* roi = nullptr;         // optional user mask (CV_8U, 255 = use)
+  // the files grey and cloud were read from, for error messages, when meta's image_file and
+  // scan_file are empty (the appliance keeps them in PathBuffers: core::io::EpochMetaReader)
+  const char* image_file = nullptr;
+  const char* scan_file = nullptr;
 };
 
 class EpochProcessor {

@@ -434,7 +434,8 @@ EpochCycle::Step EpochCycle::read_sensor() {
 }
 
 EpochCycle::Step EpochCycle::process() {
-  const core::pipeline::EpochInput in{&meta_, &grey_, &cloud_, nullptr};
+  const core::pipeline::EpochInput in{&meta_, &grey_, &cloud_, nullptr, meta_reader_.image_file().c_str(),
+                                       meta_reader_.scan_file().c_str()};
   const core::Deadline deadline = step_deadline(*dev_.step_clock, step_start_, t_.process);
   const auto failed = [](const core::Status<core::pipeline::PipelineError>& st) {
     return fail(st.code() == core::pipeline::PipelineError::TimeLimit ? ControlError::Timeout : ControlError::Failed,
@@ -587,7 +588,8 @@ EpochCycle::Step EpochCycle::power_down() {
 EpochCycle::Step EpochCycle::load_reference(std::int64_t id) {
   if (!ring_.has(id)) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": no raw files in " + ring_.epoch_dir(id).string());
   if (auto st = load_bundle(ring_.epoch_dir(id).native()); !st) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": " + st.message());
-  const core::pipeline::EpochInput in{&meta_, &grey_, &cloud_, nullptr};
+  const core::pipeline::EpochInput in{&meta_, &grey_, &cloud_, nullptr, meta_reader_.image_file().c_str(),
+                                       meta_reader_.scan_file().c_str()};
   if (auto st = processor_->set_reference(in); !st) return fail(ControlError::Failed, "reference epoch " + std::to_string(id) + ": " + st.message());
   reference_id_ = id;
   ring_.protect(id);
