@@ -10,32 +10,17 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/io/epoch_bundle.hpp"
-#include "core/io/image_file.hpp"
-#include "core/io/point_cloud.hpp"
 #include "core/pipeline/epoch_processor.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/sim/truth_evaluation.hpp"
+#include "tests/core/pipeline/loaded_epoch.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Loaded {
-  core::io::EpochMeta meta;
-  cv::Mat grey;
-  core::io::PointCloud cloud{600000};
-};
-
-void load(const fs::path& dir, Loaded& e) {
-  auto m = core::io::read_epoch_meta(dir);
-  ASSERT_TRUE(m.ok()) << m.message();
-  e.meta = *m;
-  ASSERT_TRUE(core::io::read_grey_image(e.meta.image_file, e.grey).ok());
-  e.cloud.origin = e.meta.station;
-  auto st = core::io::read_point_cloud(e.meta.scan_file, e.cloud);
-  ASSERT_TRUE(st.ok()) << st.message();
-}
+using rgbdmon_test::LoadedEpoch;
+using rgbdmon_test::load_epoch;
 
 void run_beam(const hal::sim::SimConfig& sc, const fs::path& dir, size_t min_on_beam, double max_sd_mm,
               double max_px_median) {
@@ -54,14 +39,14 @@ void run_beam(const hal::sim::SimConfig& sc, const fs::path& dir, size_t min_on_
   core::pipeline::EpochResult result;
   proc.reserve(result);
 
-  Loaded ref, cur;
-  load(dir / "epoch-00", ref);
-  ASSERT_TRUE(proc.set_reference({&ref.meta, &ref.grey, &ref.cloud, nullptr}).ok());
+  LoadedEpoch ref(600000), cur(600000);
+  ASSERT_NO_FATAL_FAILURE(load_epoch(dir / "epoch-00", ref));
+  ASSERT_TRUE(proc.set_reference(ref.input()).ok());
   for (size_t k = 1; k < sc.loads_mm.size(); ++k) {
     char name[16];
     std::snprintf(name, sizeof name, "epoch-%02zu", k);
-    load(dir / name, cur);
-    auto st = proc.process({&cur.meta, &cur.grey, &cur.cloud, nullptr}, result);
+    ASSERT_NO_FATAL_FAILURE(load_epoch(dir / name, cur));
+    auto st = proc.process(cur.input(), result);
     ASSERT_TRUE(st.ok()) << st.message();
     const auto r = hal::sim::evaluate_against_truth(
         truth, ref.meta.camera, cur.meta.camera,

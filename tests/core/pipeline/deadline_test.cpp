@@ -11,23 +11,14 @@
 #include <filesystem>
 
 #include "core/common/deadline.hpp"
-#include "core/io/epoch_bundle.hpp"
-#include "core/io/image_file.hpp"
-#include "core/io/point_cloud.hpp"
 #include "core/pipeline/epoch_processor.hpp"
 #include "hal/sim/simulator.hpp"
+#include "tests/core/pipeline/loaded_epoch.hpp"
 
 namespace fs = std::filesystem;
 using core::pipeline::PipelineError;
 
 namespace {
-
-struct Loaded {
-  core::io::EpochMeta meta;
-  cv::Mat grey;
-  core::io::PointCloud cloud{80000};
-  core::pipeline::EpochInput input() const { return {&meta, &grey, &cloud, nullptr}; }
-};
 
 class ProcessorDeadline : public ::testing::Test {
  protected:
@@ -47,27 +38,17 @@ class ProcessorDeadline : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
   void SetUp() override {
-    load("epoch-00", ref_);
-    load("epoch-01", cur_);
+    ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir_ / "epoch-00", ref_));
+    ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir_ / "epoch-01", cur_));
     cfg_.capacities.max_width = 648;
     cfg_.capacities.max_height = 486;
     cfg_.capacities.max_points = 80000;
     cfg_.matcher.max_features = 5000;
     cfg_.matcher.threads = 2;
   }
-  static void load(const char* name, Loaded& e) {
-    auto m = core::io::read_epoch_meta(dir_ / name);
-    ASSERT_TRUE(m.ok()) << m.message();
-    e.meta = *m;
-    ASSERT_TRUE(core::io::read_grey_image(e.meta.image_file, e.grey).ok());
-    e.cloud.origin = e.meta.station;
-    auto st = core::io::read_point_cloud(e.meta.scan_file, e.cloud);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-
   static fs::path dir_;
   core::pipeline::ProcessorConfig cfg_;
-  Loaded ref_, cur_;
+  rgbdmon_test::LoadedEpoch ref_{80000}, cur_{80000};
 };
 
 fs::path ProcessorDeadline::dir_;

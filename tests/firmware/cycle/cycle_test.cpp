@@ -9,6 +9,7 @@
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
+#include "tests/firmware/cycle/stored_events.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
@@ -48,14 +49,7 @@ struct Rig {
     auto cs = cycle->start();
     EXPECT_TRUE(cs) << (cs ? "" : cs.message());
   }
-  bool has_event(const std::string& part) {
-    std::vector<storage::EventRecord> ev;
-    ev.reserve(64);
-    EXPECT_TRUE(db.recent_events(64, ev));
-    for (const auto& e : ev)
-      if (e.message.find(part) != std::string::npos) return true;
-    return false;
-  }
+  bool has_event(const std::string& part) { return rgbdmon_test::has_event(db, part); }
 };
 
 TEST(EpochCycle, SeveralEpochsAgainstTheFirst) {

@@ -13,6 +13,7 @@
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/cycle/sim_board.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
+#include "tests/firmware/cycle/stored_events.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
@@ -81,14 +82,7 @@ struct Rig {
     if (cycle->epochs_run() > 0) cycle->sleep_until_next();
     return cycle->run_epoch_now();
   }
-  bool has_event(const std::string& part) {
-    std::vector<storage::EventRecord> ev;
-    ev.reserve(64);
-    EXPECT_TRUE(db.recent_events(64, ev));
-    for (const auto& e : ev)
-      if (e.message.find(part) != std::string::npos) return true;
-    return false;
-  }
+  bool has_event(const std::string& part) { return rgbdmon_test::has_event(db, part); }
   bool import_store_empty() {
     const fs::path store = data / "incoming";
     std::error_code ec;
