@@ -3,11 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
+#include "core/common/fd_write.hpp"
 #include "core/common/strings.hpp"
 
 namespace core::report {
@@ -45,11 +45,7 @@ class CsvOut {
     failed_ = true;
   }
   bool flush() {
-    for (size_t off = 0; off < len_ && !failed_;) {
-      const ssize_t n = ::write(fd_, buf_ + off, len_ - off);
-      if (n > 0) off += size_t(n);
-      else if (n == 0 || errno != EINTR) failed_ = true;
-    }
+    if (!failed_ && !write_all(fd_, buf_, len_)) failed_ = true;
     len_ = 0;
     return !failed_;
   }

@@ -9,23 +9,10 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/common/fd_write.hpp"
 #include "firmware/console/raw_terminal.hpp"
 
 namespace firmware::console {
-
-namespace {
-
-bool write_all(int fd, const char* p, size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w, n -= size_t(w);
-  }
-  return true;
-}
-
-}  // namespace
 
 int attach_console(const std::string& socket_path, int in_fd, int out_fd) {
   sockaddr_un addr{};
@@ -55,7 +42,7 @@ int attach_console(const std::string& socket_path, int in_fd, int out_fd) {
     }
     if (fds[0].revents & (POLLIN | POLLHUP | POLLERR)) {
       const ssize_t r = ::read(s, buf, sizeof buf);
-      if (r <= 0 || !write_all(out_fd, buf, size_t(r))) break;  // the session ended
+      if (r <= 0 || !core::write_all(out_fd, buf, size_t(r))) break;  // the session ended
     }
     if (fds[1].revents & (POLLIN | POLLHUP)) {
       const ssize_t r = ::read(in_fd, buf, sizeof buf);

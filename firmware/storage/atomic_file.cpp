@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/common/fd_write.hpp"
 #include "core/common/strings.hpp"
 
 namespace firmware::storage {
@@ -19,16 +20,6 @@ using core::strprintf;
 
 StorageStatus io_error(const char* what, const char* path) {
   return core::fail(StorageError::Io, strprintf("%s %s: %s", what, path, std::strerror(errno)));
-}
-
-bool write_all(int fd, const char* p, size_t n) {
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w, n -= size_t(w);
-  }
-  return true;
 }
 
 // The directory part of `file` ("." when there is none) into dir.
@@ -82,7 +73,7 @@ StorageStatus fsync_dir(const char* dir) {
 
 StorageStatus write_file_atomic(const char* file, std::string_view bytes, mode_t mode) {
   return write_via_temp(file, mode, [&](int fd, const char* tmp) -> StorageStatus {
-    if (!write_all(fd, bytes.data(), bytes.size())) return io_error("cannot write", tmp);
+    if (!core::write_all(fd, bytes.data(), bytes.size())) return io_error("cannot write", tmp);
     return {};
   });
 }
@@ -97,7 +88,7 @@ StorageStatus copy_file_atomic(const char* src, const char* dst) {
       if (r < 0 && errno == EINTR) continue;
       if (r < 0) return io_error("cannot read", src);
       if (r == 0) return {};
-      if (!write_all(fd, buf, size_t(r))) return io_error("cannot write", tmp);
+      if (!core::write_all(fd, buf, size_t(r))) return io_error("cannot write", tmp);
     }
   });
   ::close(in);
