@@ -1,9 +1,10 @@
 // The systemd units of the boards (board/*/): every unit that runs rgbdmon runs it as the
 // unprivileged user rgbdmon with exactly the device groups dialout, gpio and video, no
-// capabilities, no new privileges and the file-system / kernel hardening options; the
-// sysusers file makes that user with those groups; a unit that runs as root runs nothing
-// but `systemctl suspend`. Where `systemd-analyze security --offline` exists, each rgbdmon
-// unit's exposure level must be at most 4.0 ("OK").
+// capabilities, no new privileges, a system-call allow list and the file-system / kernel
+// hardening options; the sysusers file makes that user with those groups; a unit that runs
+// as root runs nothing but `systemctl suspend`, keeps only CAP_SYS_BOOT and has no network
+// and no devices. Where `systemd-analyze security --offline` exists, every unit's exposure
+// level must be at most 2.0 (the scale's "OK" ends at 4.9).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -56,6 +57,13 @@ std::vector<fs::path> service_units() {
   return out;
 }
 
+std::set<std::string> all_words(const Unit& u, const std::string& key) {
+  std::set<std::string> w;
+  auto [a, b] = u.equal_range(key);
+  for (auto it = a; it != b; ++it) w.merge(words(it->second));
+  return w;
+}
+
 bool runs_rgbdmon(const Unit& u) { return value(u, "ExecStart").find("/usr/bin/rgbdmon ") != std::string::npos; }
 
 }  // namespace
@@ -83,6 +91,10 @@ TEST(UnitFiles, RgbdmonRunsUnprivilegedWithOnlyTheDeviceGroupsAndHardening) {
         {"ReadWritePaths", "/var/lib/rgbdmon"},
     };
     for (const auto& [k, v] : required) EXPECT_EQ(value(u, k), v) << k;
+    EXPECT_EQ(all_words(u, "SystemCallFilter"), (std::set<std::string>{"@system-service", "~@privileged"}));
+    EXPECT_EQ(value(u, "SystemCallErrorNumber"), "EPERM");
+    EXPECT_EQ(value(u, "ProtectProc"), "invisible");
+    EXPECT_EQ(value(u, "ProcSubset"), "pid");
     EXPECT_EQ(words(value(u, "RestrictAddressFamilies")), (std::set<std::string>{"AF_UNIX", "AF_INET", "AF_INET6"}));
     // Device access only to serial lines, GPIO chips, cameras and the watchdog.
     auto [a, b] = u.equal_range("DeviceAllow");
@@ -106,6 +118,18 @@ TEST(UnitFiles, RootUnitsRunOnlySuspend) {
     EXPECT_EQ(value(u, "User"), "<unset>") << "a unit without rgbdmon is expected to be the root suspend helper";
     EXPECT_EQ(value(u, "ExecStart"), "/usr/bin/systemctl suspend");
     EXPECT_EQ(value(u, "Type"), "oneshot");
+    // logind lets a caller suspend without polkit only with CAP_SYS_BOOT: that and nothing else.
+    EXPECT_EQ(value(u, "CapabilityBoundingSet"), "CAP_SYS_BOOT");
+    EXPECT_EQ(value(u, "AmbientCapabilities"), "");
+    const std::map<std::string, std::string> required = {
+        {"NoNewPrivileges", "yes"},   {"ProtectSystem", "strict"},       {"ProtectHome", "yes"},
+        {"PrivateTmp", "yes"},        {"PrivateDevices", "yes"},         {"PrivateNetwork", "yes"},
+        {"IPAddressDeny", "any"},     {"RestrictAddressFamilies", "AF_UNIX"},
+        {"ProtectKernelTunables", "yes"}, {"ProtectKernelModules", "yes"}, {"ProtectControlGroups", "yes"},
+        {"RestrictSUIDSGID", "yes"},  {"MemoryDenyWriteExecute", "yes"}, {"SystemCallErrorNumber", "EPERM"},
+    };
+    for (const auto& [k, v] : required) EXPECT_EQ(value(u, k), v) << k;
+    EXPECT_TRUE(all_words(u, "SystemCallFilter").count("@system-service"));
   }
 }
 
@@ -131,11 +155,10 @@ TEST(UnitFiles, SysusersMakeTheUserWithExactlyTheDeviceGroups) {
   }
 }
 
-TEST(UnitFiles, SystemdAnalyzeExposureAtMostFour) {
+TEST(UnitFiles, SystemdAnalyzeExposureAtMostTwo) {
   if (std::system("systemd-analyze --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "no systemd-analyze";
   int analysed = 0;
   for (const auto& f : service_units()) {
-    if (!runs_rgbdmon(parse_unit(f))) continue;
     const std::string cmd = "systemd-analyze security --offline=true '" + f.string() + "' 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     ASSERT_NE(p, nullptr);
@@ -148,8 +171,8 @@ TEST(UnitFiles, SystemdAnalyzeExposureAtMostFour) {
     const size_t colon = out.find(": ", at);
     const double level = std::strtod(out.c_str() + colon + 2, nullptr);
     std::printf("%s: exposure %.1f\n", f.filename().c_str(), level);
-    EXPECT_LE(level, 4.0) << f << "\n" << out;
+    EXPECT_LE(level, 2.0) << f << "\n" << out;
     ++analysed;
   }
-  EXPECT_GE(analysed, 4);
+  EXPECT_GE(analysed, 5) << "the rpi4 and bbb units";
 }
