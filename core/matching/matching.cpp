@@ -1,5 +1,7 @@
 #include "core/matching/matching.hpp"
 
+#include <cctype>
+
 namespace core::matching {
 
 const char* to_string(MatchError e) {
@@ -32,9 +34,12 @@ const char* to_string(Detector d) {
 }
 
 Result<Detector, MatchError> parse_detector(const std::string& name) {
+  // Case does not matter: people write ORB, SIFT and AKAZE as the papers do.
+  std::string lower(name);
+  for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
   for (Detector d : kDetectors)
-    if (name == to_string(d)) return d;
-  if (name == "surf")
+    if (lower == to_string(d)) return d;
+  if (lower == "surf")
     return fail(MatchError::Unsupported,
                 "SURF is patented/non-free and not in this build; use sift or orb");
   return fail(MatchError::Unsupported,

@@ -181,6 +181,11 @@ TEST(ImageMatcher, EveryDetectorRuns) {
   EXPECT_EQ(surf.code(), MatchError::Unsupported);
   EXPECT_EQ(surf.message(), "SURF is patented/non-free and not in this build; use sift or orb");
   EXPECT_EQ(parse_detector("harris").code(), MatchError::Unsupported);
+  // names as papers write them
+  EXPECT_EQ(*parse_detector("ORB"), Detector::Orb);
+  EXPECT_EQ(*parse_detector("Sift"), Detector::Sift);
+  EXPECT_EQ(*parse_detector("AKAZE"), Detector::Akaze);
+  EXPECT_EQ(parse_detector("SURF").message(), surf.message());
 }
 
 TEST(ImageMatcher, BadInputs) {
