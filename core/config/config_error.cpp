@@ -10,6 +10,7 @@ const char* to_string(ConfigError e) {
     case ConfigError::Missing: return "missing";
     case ConfigError::BadValue: return "bad value";
     case ConfigError::OutOfRange: return "out of range";
+    case ConfigError::Duplicate: return "duplicate";
   }
   return "?";
 }

@@ -12,6 +12,7 @@ enum class ConfigError {
   Missing,     // a required field is absent from every file
   BadValue,    // a value of the wrong type or form
   OutOfRange,  // a number outside its allowed range, a text too long, a choice not allowed
+  Duplicate,   // a key other than [station] point set twice in one file
 };
 const char* to_string(ConfigError e);
 

@@ -103,8 +103,21 @@ std::string where(const IniDocument& d, const IniDocument::Entry& e) {
 }
 
 ConfigStatus check_known(const IniDocument& d) {
-  for (const auto& e : d.entries()) {
-    if (find_field(e.section, e.key) || (e.section == kPointSection && e.key == kPointKey)) continue;
+  const auto& entries = d.entries();
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const auto& e = entries[i];
+    if (e.section == kPointSection && e.key == kPointKey) continue;
+    if (find_field(e.section, e.key)) {
+      // Within one file a field is set once: a second line is a leftover or a paste error, and
+      // which one counts would be a guess (a later file overriding an earlier one is intended).
+      for (size_t j = 0; j < i; ++j)
+        if (entries[j].section == e.section && entries[j].key == e.key)
+          return fail(ConfigError::Duplicate,
+                      strprintf("%s[%s] %s is set twice in this file (first at line %d; only [%s] %s repeats)",
+                                where(d, e).c_str(), e.section.c_str(), e.key.c_str(), entries[j].line,
+                                kPointSection, kPointKey));
+      continue;
+    }
     std::string known;
     for (const auto& f : schema())
       if (e.section == f.section) known += (known.empty() ? "" : ", ") + std::string(f.key);

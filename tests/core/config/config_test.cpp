@@ -219,6 +219,19 @@ TEST(Config, UnknownKeysAndSectionsAreErrors) {
   EXPECT_NE(s.message().find("unknown section [wifi] (known: [appliance]"), std::string::npos) << s.message();
 }
 
+TEST(Config, AFieldSetTwiceInOneFileIsAnErrorNamingBothLines) {
+  // kGood sets [alarm] dh_limit_mm on one line; a second [alarm] section sets it again
+  auto r = build(std::string(kGood) + "[alarm]\ndh_limit_mm = 3\n");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.code(), ConfigError::Duplicate);
+  EXPECT_NE(r.message().find("site.conf:46: [alarm] dh_limit_mm is set twice in this file (first at line "),
+            std::string::npos)
+      << r.message();
+  EXPECT_NE(r.message().find("only [station] point repeats"), std::string::npos) << r.message();
+  // [station] point repeats by design (kGood has two)
+  EXPECT_TRUE(build(kGood)) << build(kGood).message();
+}
+
 TEST(Config, LaterFileOverridesEarlierAndPointsComeFromOneFile) {
   auto board = IniDocument::parse("[capacities]\nimage_width = 640\nimage_height = 480\n[station]\npoint = B 0 0 0\n",
                                   "board.conf");
