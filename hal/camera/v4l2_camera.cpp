@@ -45,8 +45,7 @@ V4l2Camera::~V4l2Camera() { close(); }
 core::Error<DeviceError> V4l2Camera::ioctl_error(const char* request) const {
   const int err = errno;
   auto e = device::errno_error(err, "camera " + cfg_.path, request);
-  // ENOSYS: qemu's user mode for an ioctl it does not translate (the kernel says ENOTTY)
-  if (err == ENOTTY || err == EINVAL || err == ENOSYS) e.message += " (not a V4L2 capture device?)";
+  if (device::is_no_such_ioctl(err) || err == EINVAL) e.message += " (not a V4L2 capture device?)";
   return e;
 }
 

@@ -39,6 +39,8 @@ DeviceError device_error_from_errno(int err) {
   }
 }
 
+bool is_no_such_ioctl(int err) { return err == ENOTTY || err == ENOSYS; }
+
 core::Error<DeviceError> errno_error(int err, const std::string& device, const char* what) {
   return core::fail(device_error_from_errno(err),
                     core::strprintf("%s: %s: %s", device.c_str(), what, std::strerror(err)));

@@ -26,6 +26,11 @@ const char* device_error_name(DeviceError e);
 // EINVAL -> BadConfig, others -> Io).
 DeviceError device_error_from_errno(int err);
 
+// The device has no such ioctl: ENOTTY from a kernel (a regular file, a FIFO, another kind
+// of device), ENOSYS from qemu's user mode for an ioctl it does not translate (CI's aarch64
+// tests run there).
+bool is_no_such_ioctl(int err);
+
 // An Error whose message is "<device>: <what>: <strerror(err)>".
 core::Error<DeviceError> errno_error(int err, const std::string& device, const char* what);
 

@@ -28,10 +28,8 @@ core::Status<DeviceError> LinuxWatchdog::start(std::chrono::seconds timeout) {
   timeout_ = timeout;
   if (::ioctl(fd_, WDIOC_SETTIMEOUT, &t) != 0) {
     const int err = errno;
-    // not a watchdog character device: the byte protocol only. ENOSYS is what qemu's user
-    // mode answers for an ioctl it does not translate (the aarch64 tests of CI run there);
-    // a kernel answers ENOTTY.
-    if (err == ENOTTY || err == ENOSYS) return {};
+    // not a watchdog character device: the byte protocol only
+    if (device::is_no_such_ioctl(err)) return {};
     // EINVAL: beyond the device's range (bcm2835_wdt: 15 s); EOPNOTSUPP: a fixed timeout
     if (err != EOPNOTSUPP) {
       auto e = device::errno_error(err, core::strprintf("watchdog %s", path_.c_str()),
