@@ -44,16 +44,6 @@ int choose_surface(const Neighbourhood& nb, double u, double v, double margin) {
 
 }  // namespace
 
-const char* to_string(FusionError e) {
-  switch (e) {
-    case FusionError::CapacityExceeded: return "capacity exceeded";
-    case FusionError::NoCoverage: return "no coverage";
-    case FusionError::TooFewPoints: return "too few points";
-    case FusionError::EdgeAmbiguous: return "edge ambiguous";
-  }
-  return "?";
-}
-
 DepthFusion::DepthFusion(const FusionConfig& cfg, const FusionCapacities& cap) : cfg_(cfg), cap_(cap) {
   grid_.reserve(cap.max_width, cap.max_height, cfg.cell_px, cap.max_points);
   roi_buf_.create(cap.max_height, cap.max_width, CV_8U);

@@ -33,7 +33,6 @@ enum class FusionError {
   TooFewPoints,      // not enough points of one surface near the location
   EdgeAmbiguous,     // the location sits on a depth edge
 };
-const char* to_string(FusionError e);
 
 struct FusionConfig {
   int cell_px = 8;              // bucket size of the projection grid

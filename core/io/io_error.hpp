@@ -16,8 +16,6 @@ enum class IoError {
   Write,             // cannot write output
 };
 
-const char* to_string(IoError e);
-
 template <class T>
 using IoResult = core::Result<T, IoError>;
 using IoStatus = core::Status<IoError>;

@@ -4,19 +4,6 @@
 
 namespace core::matching {
 
-const char* to_string(MatchError e) {
-  switch (e) {
-    case MatchError::BadInput: return "bad input";
-    case MatchError::Unsupported: return "unsupported";
-    case MatchError::CapacityExceeded: return "capacity exceeded";
-    case MatchError::NoFeatures: return "no features";
-    case MatchError::NoMatches: return "no matches";
-    case MatchError::OpenCv: return "OpenCV error";
-    case MatchError::TimeLimit: return "time limit";
-  }
-  return "?";
-}
-
 namespace {
 constexpr Detector kDetectors[] = {Detector::Orb, Detector::Akaze, Detector::Brisk, Detector::Sift,
                                    Detector::Kaze};

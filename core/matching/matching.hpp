@@ -19,7 +19,6 @@ enum class MatchError {
   OpenCv,            // an OpenCV exception, message carries its text
   TimeLimit,         // the caller's deadline passed (core/common/deadline.hpp)
 };
-const char* to_string(MatchError e);
 
 enum class Detector { Orb, Akaze, Brisk, Sift, Kaze };
 // "orb" "akaze" "brisk" "sift" "kaze"; "surf" -> Unsupported with a message saying it is non-free.

@@ -16,8 +16,6 @@ enum class WireError {
   CapacityExceeded,  // more items than the caller's capacity
 };
 
-const char* to_string(WireError e);
-
 template <class T>
 using WireResult = core::Result<T, WireError>;
 using WireStatus = core::Status<WireError>;
