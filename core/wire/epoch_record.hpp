@@ -44,8 +44,9 @@ struct EpochSummary {
   std::string software_version;
 };
 
-// One feature's displacement, current minus reference. Ids are stable across epochs.
-struct PointDisplacement {
+// One point of a points record: a feature's displacement, current minus reference (the
+// method's full row is core::displacement::PointDisplacement). Ids are stable across epochs.
+struct RecordPoint {
   uint32_t id = 0;
   int32_t dx_um = 0, dy_um = 0, dh_um = 0;
   uint32_t sigma_dh_um = 0;  // propagated 1-sigma of dh

@@ -49,7 +49,7 @@ WireResult<size_t> encode_summary(const EpochSummary& s, std::span<uint8_t> out)
   return w.finish();
 }
 
-WireResult<size_t> encode_points(const PointsHeader& h, std::span<const PointDisplacement> points,
+WireResult<size_t> encode_points(const PointsHeader& h, std::span<const RecordPoint> points,
                                  std::span<uint8_t> out) {
   CborWriter w(out);
   write_common(w, 6, kFormatId, RecordKind::Points, h.appliance_id, h.epoch_id);
@@ -156,7 +156,7 @@ WireStatus decode_summary(std::span<const uint8_t> in, EpochSummary& s) {
 }
 
 WireStatus decode_points(std::span<const uint8_t> in, PointsHeader& h,
-                         core::BoundedVector<PointDisplacement>& points) {
+                         core::BoundedVector<RecordPoint>& points) {
   points.clear();
   return walk_record(in, RecordKind::Points, kPointsKeys, [&](CborReader& r, RecordKey key) -> WireStatus {
     switch (key) {
@@ -175,7 +175,7 @@ WireStatus decode_points(std::span<const uint8_t> in, PointsHeader& h,
                                                              points.capacity()));
         uint64_t id = 0;
         for (uint64_t i = 0; i < *n / kFieldsPerPoint; ++i) {
-          PointDisplacement p;
+          RecordPoint p;
           auto d = r.read_uint("key 12 (points) id delta");
           if (!d) return d.error();
           if (i > 0 && *d == 0)

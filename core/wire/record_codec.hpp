@@ -28,7 +28,7 @@ enum RecordKey : uint8_t {
 
 // Encoded length, or BufferFull / BadValue (e.g. point ids not strictly ascending).
 WireResult<size_t> encode_summary(const EpochSummary& s, std::span<uint8_t> out);
-WireResult<size_t> encode_points(const PointsHeader& h, std::span<const PointDisplacement> points,
+WireResult<size_t> encode_points(const PointsHeader& h, std::span<const RecordPoint> points,
                                  std::span<uint8_t> out);
 
 // The kind of a record after checking its format id (key 0).
@@ -37,7 +37,7 @@ WireResult<RecordKind> peek_kind(std::span<const uint8_t> in);
 WireStatus decode_summary(std::span<const uint8_t> in, EpochSummary& s);
 // Points are appended to `points` (cleared first); more than its capacity is an error.
 WireStatus decode_points(std::span<const uint8_t> in, PointsHeader& h,
-                         core::BoundedVector<PointDisplacement>& points);
+                         core::BoundedVector<RecordPoint>& points);
 
 // The record's unique id for duplicate removal: "<appliance>/<epoch>/summary|points|geometry|command".
 // The second form writes into `out` (no allocation once its capacity suffices).

@@ -197,7 +197,7 @@ class EpochCycle final : public console::ApplianceControl {
   std::vector<core::wire::ReferencePoint> wire_geometry_;
   std::vector<std::uint8_t> thumbnail_;
   core::report::DeflectionProfile previous_profile_;  // the previous epoch's faint line
-  std::vector<core::wire::PointDisplacement> wire_points_;
+  std::vector<core::wire::RecordPoint> wire_points_;
   console::StationCheckReport station_;  // the last station check
   double station_residual_mm_ = 0;
   std::string last_epoch_time_;  // of the newest stored epoch (a clock that went back shows)

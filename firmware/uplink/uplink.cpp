@@ -88,7 +88,7 @@ UplinkStatus Uplink::queue(wire::WireResult<size_t> encoded, const wire::EpochSu
 
 size_t Uplink::max_record_bytes(size_t max_points) { return kRecordHeadroom + kMaxBytesPerPoint * max_points; }
 
-UplinkStatus Uplink::submit(const wire::EpochSummary& s, std::span<const wire::PointDisplacement> points,
+UplinkStatus Uplink::submit(const wire::EpochSummary& s, std::span<const wire::RecordPoint> points,
                             int64_t now_ms) {
   if (points.size() > config_.max_points)
     return core::fail(UplinkError::Encode, core::strprintf("uplink: epoch %s has %zu points, capacity %zu",

@@ -56,7 +56,7 @@ class Uplink {
   // Queues the summary (alarm topic and priority when summary.alarm is Alarm) and, if any,
   // the points. A record already queued (same record id) is not queued twice.
   UplinkStatus submit(const core::wire::EpochSummary& summary,
-                      std::span<const core::wire::PointDisplacement> points, int64_t now_ms);
+                      std::span<const core::wire::RecordPoint> points, int64_t now_ms);
   // Encodes the reference geometry into the kept buffer; queue: also queue it now (a
   // reference was just set), else it is only kept for the office's requests.
   UplinkStatus submit_geometry(const core::wire::GeometryHeader& header,

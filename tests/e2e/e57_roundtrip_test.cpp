@@ -20,6 +20,7 @@
 #include "core/io/epoch_bundle.hpp"
 #include "core/io/point_cloud.hpp"
 #include "hal/sim/simulator.hpp"
+#include "tests/e2e/run_binary.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,42 +29,9 @@ namespace {
 const std::string kBin = RGBDMON_BINARY_DIR "/bin/rgbdmon";  // import and process
 const fs::path kE57 = fs::path(RGBDMON_SHARED_DIR) / "fixtures" / "e57";
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
+using Outcome = rgbdmon_test::BinaryOutcome;
 
-Outcome run(const fs::path& dir, const std::string& args) {
-  const fs::path o = dir / "stdout.txt", e = dir / "stderr.txt";
-  const int st = std::system((kBin + " " + args + " >" + o.string() + " 2>" + e.string()).c_str());
-  Outcome r;
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  std::ifstream fo(o), fe(e);
-  r.out.assign(std::istreambuf_iterator<char>(fo), {});
-  r.err.assign(std::istreambuf_iterator<char>(fe), {});
-  return r;
-}
-
-std::vector<std::vector<std::string>> read_csv(const fs::path& p, std::vector<std::string>& header) {
-  std::ifstream f(p);
-  std::string line;
-  std::getline(f, line);
-  header.clear();
-  for (std::stringstream hs(line); std::getline(hs, line, ',');) header.push_back(line);
-  std::vector<std::vector<std::string>> rows;
-  while (std::getline(f, line)) {
-    // Split at every comma, so that an empty last field (the `flag` column of an unflagged
-    // row) is a field too: every row has the header's width.
-    std::vector<std::string> r;
-    size_t start = 0;
-    for (size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
-      r.push_back(line.substr(start, comma - start));
-    r.push_back(line.substr(start));
-    EXPECT_EQ(r.size(), header.size()) << p << ": " << line;
-    rows.push_back(r);
-  }
-  return rows;
-}
+Outcome run(const fs::path& dir, const std::string& args) { return rgbdmon_test::run_binary(kBin, args, dir); }
 
 // A bundle as an E57 file: the scan with its pose at the station, the image as pinhole.
 void bundle_to_e57(const fs::path& bundle, const fs::path& e57) {
@@ -136,24 +104,12 @@ TEST(E57RoundTrip, ImportThenProcessGivesTheSameDisplacements) {
                                  " --current " + (dir / "imported/epoch-01").string() + " --out " +
                                  (dir / "via-e57").string());
   ASSERT_EQ(b.code, 0) << b.err;
-  std::vector<std::string> ha, hb;
-  const auto ra = read_csv(dir / "direct" / "displacements.csv", ha);
-  const auto rb = read_csv(dir / "via-e57" / "displacements.csv", hb);
-  ASSERT_EQ(ha, hb);
-  ASSERT_GT(ra.size(), 100u);
-  ASSERT_EQ(ra.size(), rb.size());
-  double worst_mm = 0, worst_px = 0;
-  for (size_t i = 0; i < ra.size(); ++i) {
-    ASSERT_EQ(ra[i].size(), rb[i].size());
-    for (size_t c = 0; c < ha.size(); ++c) {
-      const std::string& h = ha[c];
-      const double x = std::atof(ra[i][c].c_str()), y = std::atof(rb[i][c].c_str());
-      if (h == "dx_mm" || h == "dy_mm" || h == "dh_mm" || h == "d3d_mm") worst_mm = std::max(worst_mm, std::abs(x - y));
-      if (h == "ref_u" || h == "ref_v" || h == "cur_u" || h == "cur_v") worst_px = std::max(worst_px, std::abs(x - y));
-    }
-  }
+  const rgbdmon_test::CsvDifference d =
+      rgbdmon_test::compare_displacements(dir / "direct" / "displacements.csv", dir / "via-e57" / "displacements.csv");
+  ASSERT_GT(d.rows, 100u);
+  const double worst_mm = d.mm, worst_px = d.px;
   std::printf("E57 round trip: %zu rows, largest displacement difference %.3g mm, pixel difference %.3g px\n",
-              ra.size(), worst_mm, worst_px);
+              d.rows, worst_mm, worst_px);
   EXPECT_EQ(worst_px, 0.0);  // the same image bytes: the same matches
   // Both paths hold the scan as float(world - station): the E57's single-precision offsets
   // from the station are the very floats the cloud reader makes from the PLY (measured: 0).

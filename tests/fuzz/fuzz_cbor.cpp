@@ -25,7 +25,7 @@ namespace {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace core::wire;
   const std::span<const uint8_t> in(data, size);
-  static core::BoundedVector<PointDisplacement> points(64), points_again(64);
+  static core::BoundedVector<RecordPoint> points(64), points_again(64);
   static std::array<uint8_t, 65536> buf;  // more than any re-encoding of -max_len input
 
   (void)peek_kind(in);

@@ -43,8 +43,8 @@ EpochSummary sample_summary() {
 }
 
 // A beam-like field: ids with gaps, displacements of a few millimetres.
-std::vector<PointDisplacement> sample_points(size_t n) {
-  std::vector<PointDisplacement> p(n);
+std::vector<RecordPoint> sample_points(size_t n) {
+  std::vector<RecordPoint> p(n);
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> gap(1, 4), lat(-2500, 2500), vert(-15000, 800), sig(300, 2500);
   uint32_t id = 17;
@@ -65,7 +65,7 @@ std::vector<uint8_t> encoded_summary(const EpochSummary& s) {
   return buf;
 }
 
-std::vector<uint8_t> encoded_points(const std::vector<PointDisplacement>& p) {
+std::vector<uint8_t> encoded_points(const std::vector<RecordPoint>& p) {
   std::vector<uint8_t> buf(64 + 24 * p.size());
   auto n = encode_points({"bridge-07", "214", "200"}, p, buf);
   EXPECT_TRUE(n.ok()) << (n.ok() ? "" : n.message());
@@ -112,7 +112,7 @@ TEST(Record, PointsRoundTripWithinBudget) {
   const double per_point = static_cast<double>(bytes.size()) / 3000.0;
   std::printf("points record, 3000 points: %zu bytes = %.2f bytes/point\n", bytes.size(), per_point);
   EXPECT_LE(per_point, 16.0);
-  core::BoundedVector<PointDisplacement> d(3000);
+  core::BoundedVector<RecordPoint> d(3000);
   PointsHeader h;
   ASSERT_TRUE(decode_points(bytes, h, d).ok());
   EXPECT_EQ(h.epoch_id, "214");
@@ -125,7 +125,7 @@ TEST(Record, PointsRoundTripWithinBudget) {
     EXPECT_EQ(d[i].dh_um, pts[i].dh_um);
     EXPECT_EQ(d[i].sigma_dh_um, pts[i].sigma_dh_um);
   }
-  core::BoundedVector<PointDisplacement> small(10);
+  core::BoundedVector<RecordPoint> small(10);
   auto st = decode_points(bytes, h, small);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.code(), WireError::CapacityExceeded);
@@ -184,7 +184,7 @@ TEST(Record, GarbageAndMutationsNeverCrash) {
   const auto good = encoded_summary(sample_summary());
   const auto pts = encoded_points(sample_points(50));
   std::mt19937 rng(1);
-  core::BoundedVector<PointDisplacement> d(100);
+  core::BoundedVector<RecordPoint> d(100);
   EpochSummary s;
   PointsHeader h;
   int rejected = 0;

@@ -448,7 +448,7 @@ void run_trials(const char* what, const std::string& bin, long trials, const Tar
         summaries[id] = s;
       } else {
         core::wire::PointsHeader h;
-        core::BoundedVector<core::wire::PointDisplacement> pts(100000);
+        core::BoundedVector<core::wire::RecordPoint> pts(100000);
         if (!core::wire::decode_points(m.payload, h, pts)) continue;
         const std::string id = core::wire::record_id(h.appliance_id, h.epoch_id, *kind);
         by_id[id].push_back(m.payload);

@@ -88,7 +88,7 @@ TEST(AppliancePublish, SimulatedBoardPublishesEveryEpochOverMutualTls) {
         if (core::wire::decode_summary(m.payload, s).ok()) have.insert("s" + s.epoch_id);
       } else if (*kind == core::wire::RecordKind::Points) {
         core::wire::PointsHeader h;
-        core::BoundedVector<core::wire::PointDisplacement> pts(100000);
+        core::BoundedVector<core::wire::RecordPoint> pts(100000);
         if (core::wire::decode_points(m.payload, h, pts).ok()) have.insert("p" + h.epoch_id);
       }
     }
@@ -124,7 +124,7 @@ TEST(AppliancePublish, SimulatedBoardPublishesEveryEpochOverMutualTls) {
       summaries[s.epoch_id] = s;
     } else {
       core::wire::PointsHeader h;
-      core::BoundedVector<core::wire::PointDisplacement> pts(100000);
+      core::BoundedVector<core::wire::RecordPoint> pts(100000);
       ASSERT_TRUE(core::wire::decode_points(m.payload, h, pts).ok());
       auto& map = points[h.epoch_id];
       for (const auto& p : pts) map[p.id] = p.dh_um;

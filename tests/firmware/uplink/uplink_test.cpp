@@ -42,14 +42,14 @@ std::string record_id_of(const std::vector<uint8_t>& payload) {
     if (auto st = decode_summary(payload, s); !st) return "undecodable: " + st.message();
     return record_id(s.appliance_id, s.epoch_id, *kind);
   }
-  core::BoundedVector<PointDisplacement> pts(20000);
+  core::BoundedVector<RecordPoint> pts(20000);
   PointsHeader h;
   if (auto st = decode_points(payload, h, pts); !st) return "undecodable: " + st.message();
   return record_id(h.appliance_id, h.epoch_id, *kind);
 }
 
 void make_epoch(const std::string& appliance, int epoch, AlarmState alarm, size_t n, EpochSummary& s,
-                std::vector<PointDisplacement>& pts) {
+                std::vector<RecordPoint>& pts) {
   s = EpochSummary{};
   s.appliance_id = appliance;
   s.epoch_id = std::to_string(epoch);
@@ -127,7 +127,7 @@ struct Appliance {
   bool open() { return outbox.open(db).ok(); }
   void submit(int epoch, AlarmState alarm, size_t n) {
     EpochSummary s;
-    std::vector<PointDisplacement> p;
+    std::vector<RecordPoint> p;
     make_epoch(session.config().appliance_id, epoch, alarm, n, s, p);
     auto st = uplink.submit(s, p, now_ms());
     ASSERT_TRUE(st.ok()) << st.message();
@@ -325,7 +325,7 @@ TEST_F(UplinkBroker, BrokerStoppedMidBacklogAlarmsFirstThenOldest) {
   for (const char* id : {"bridge-08/4/summary", "bridge-08/1/summary", "bridge-08/1/points", "bridge-08/2/summary",
                          "bridge-08/2/points"}) {
     EpochSummary s;
-    std::vector<PointDisplacement> p;
+    std::vector<RecordPoint> p;
     const int e = id[10] - '0';
     make_epoch("bridge-08", e, e == 4 ? AlarmState::Alarm : AlarmState::None, 200, s, p);
     std::vector<uint8_t> buf(16384);
@@ -462,7 +462,7 @@ TEST_F(UplinkBroker, TransmitWindowHoldsEpochsButNotAlarms) {
   EXPECT_TRUE(a.uplink.in_window(day + 3 * 3600000));
   EXPECT_FALSE(a.uplink.in_window(day + 4 * 3600000));
   EpochSummary s;
-  std::vector<PointDisplacement> p;
+  std::vector<RecordPoint> p;
   make_epoch("bridge-11", 1, AlarmState::None, 5, s, p);
   ASSERT_TRUE(a.uplink.submit(s, p, noon).ok());
   auto want = stored(a.db);
