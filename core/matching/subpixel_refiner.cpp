@@ -1,5 +1,6 @@
 #include "core/matching/subpixel_refiner.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/common/strings.hpp"
@@ -221,7 +222,36 @@ bool SubpixelRefiner::refine(int id, double u0, double v0, int thread, Refinemen
     const double step = std::sqrt(dp[0] * dp[0] + dp[3] * dp[3] +
                                   r * r * (dp[1] * dp[1] + dp[2] * dp[2] + dp[4] * dp[4] + dp[5] * dp[5]));
     if (step < kConvergencePx) {
-      const double var = ee_sum / (n - 6);  // residual variance, reference grey units
+      // Residual variance, reference grey units. The Gauss-Newton covariance var * H^-1
+      // assumes independent residuals. What is left after a good fit on a real image
+      // (aliasing, interpolation, JPEG blocks, a texture that changed) is spatially
+      // correlated; where the gradients are smooth too (a coarse texture) the position is
+      // then less certain than var * H^-1 says. The variance of u (v) is inflated by the
+      // lag-1 terms of its score fx * e (fy * e) over its lag-0 term: the ratio of a
+      // lag-1 sandwich (Newey-West) estimate to the white-noise one, at least 1.
+      const double var = ee_sum / (n - 6);
+      double su0 = 0, su1 = 0, sv0 = 0, sv1 = 0;
+      for (int row = 0; row < side; ++row) {
+        const int o = row * stride;
+        for (int k = 0; k < side; ++k) {
+          const double e = double(f[o + k]) - scale * (double(g[o + k]) - gm);
+          const double qu = fx[o + k] * e, qv = fy[o + k] * e;
+          su0 += qu * qu;
+          sv0 += qv * qv;
+          if (k + 1 < side) {
+            const double e1 = double(f[o + k + 1]) - scale * (double(g[o + k + 1]) - gm);
+            su1 += qu * fx[o + k + 1] * e1;
+            sv1 += qv * fy[o + k + 1] * e1;
+          }
+          if (row + 1 < side) {
+            const double e1 = double(f[o + stride + k]) - scale * (double(g[o + stride + k]) - gm);
+            su1 += qu * fx[o + stride + k] * e1;
+            sv1 += qv * fy[o + stride + k] * e1;
+          }
+        }
+      }
+      const double inflate_u = su0 > 0 ? std::clamp(1 + 2 * su1 / su0, 1.0, kMaxVarianceInflation) : 1.0;
+      const double inflate_v = sv0 > 0 ? std::clamp(1 + 2 * sv1 / sv0, 1.0, kMaxVarianceInflation) : 1.0;
       out.u = p[0];
       out.v = p[3];
       out.affine[0] = float(p[1]);
@@ -229,8 +259,8 @@ bool SubpixelRefiner::refine(int id, double u0, double v0, int thread, Refinemen
       out.affine[2] = float(p[4]);
       out.affine[3] = float(p[5]);
       out.zncc = cross_sum / (double(s.norm) * gnorm);
-      out.sigma_u = std::sqrt(var * s.h_inv(0, 0));
-      out.sigma_v = std::sqrt(var * s.h_inv(3, 3));
+      out.sigma_u = std::sqrt(var * inflate_u * s.h_inv(0, 0));
+      out.sigma_v = std::sqrt(var * inflate_v * s.h_inv(3, 3));
       out.iterations = it;
       return true;
     }

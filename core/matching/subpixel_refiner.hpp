@@ -28,7 +28,9 @@ struct Refinement {
   double u = 0, v = 0;        // displacement of the subset centre (cur - ref), px
   float affine[4] = {0, 0, 0, 0};  // du/dx du/dy dv/dx dv/dy
   double zncc = 0;
-  double sigma_u = 0, sigma_v = 0;  // 1-sigma of u, v: residual variance x inverse Hessian
+  // 1-sigma of u, v: residual variance x inverse Hessian, the variance inflated where the
+  // residual and the gradients are correlated between neighbouring pixels (lag-1 sandwich)
+  double sigma_u = 0, sigma_v = 0;
   int iterations = 0;
 };
 
@@ -36,6 +38,7 @@ class SubpixelRefiner {
  public:
   static constexpr int kMaxIterations = 20;
   static constexpr double kConvergencePx = 1e-3;
+  static constexpr double kMaxVarianceInflation = 25;  // of sigma_u/v^2 by correlated residuals (5 x in sigma)
   static constexpr int kLanes = BsplineImage::kLanes;  // floats per vector register (SSE, NEON)
 
   SubpixelRefiner(int subset_radius, int max_width, int max_height, size_t max_features, int threads);

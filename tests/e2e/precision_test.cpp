@@ -48,7 +48,7 @@ struct Bounds {
 
 // The rows with the largest |dh residual| / sigma, for the figures (what limits integrity).
 void print_worst(const hal::sim::SceneTruth& truth, const core::geometry::Camera& ref_cam,
-                 const core::pipeline::EpochResult& result, int k) {
+                 const core::geometry::Camera& cur_cam, const core::pipeline::EpochResult& result, int k) {
   std::vector<std::pair<double, size_t>> z;
   for (size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
@@ -60,10 +60,16 @@ void print_worst(const hal::sim::SceneTruth& truth, const core::geometry::Camera
   for (size_t j = 0; j < std::min<size_t>(12, z.size()); ++j) {
     const auto& p = result.points[z[j].second];
     const auto t = truth.at(ref_cam, {p.ref_u, p.ref_v}, 0, k, 0.005);
+    // where the error is: the current pixel (matching) or the 3D points (the D of either epoch)
+    core::geometry::Pixel cur_true{NAN, NAN};
+    truth.project(cur_cam, t.ref_world + t.displacement, cur_true);
+    const double ref_err_mm = (p.ref_world - t.ref_world).norm() * 1e3;
+    const double cur_err_mm = (p.cur_world - (t.ref_world + t.displacement)).norm() * 1e3;
     std::printf("[ worst   ]   z %.1f at ref (%.0f, %.0f) %s surface %d: dh %.4f true %.4f sigma %.4f mm, zncc %.4f, "
-                "support %d/%d\n",
+                "support %d/%d; cur pixel off (%.3f, %.3f) px; 3D off %.2f (ref) %.2f (cur) mm\n",
                 z[j].first, p.ref_u, p.ref_v, hal::sim::to_string(t.region), int(t.surface), p.d_mm.z(),
-                t.displacement.z() * 1e3, p.sigma_dh_mm, p.zncc, p.ref_support, p.cur_support);
+                t.displacement.z() * 1e3, p.sigma_dh_mm, p.zncc, p.ref_support, p.cur_support, p.cur_u - cur_true.u,
+                p.cur_v - cur_true.v, ref_err_mm, cur_err_mm);
   }
 }
 
@@ -146,7 +152,7 @@ void run_beam(const hal::sim::SimConfig& sc, const fs::path& dir, const Bounds& 
     EXPECT_EQ(r.no_truth, 0u) << what;
     EXPECT_LE(double(r.all.z_over_limit), b.max_z_over_fraction * double(r.all.rows)) << what;
     EXPECT_LE(r.all.confident_wrong, b.max_confident_wrong) << what;
-    if (r.all.z_over_limit > 0) print_worst(truth, ref.meta.camera, result, int(k));
+    if (r.all.z_over_limit > 0) print_worst(truth, ref.meta.camera, cur.meta.camera, result, int(k));
     // the contact reference: features at the LVDT agree with it (the simulated LVDT has
     // 0.002 mm noise); the seed paper reached about +-1 mm
     ASSERT_EQ(result.lvdt.size(), 1u);
