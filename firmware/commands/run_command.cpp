@@ -149,7 +149,7 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   console::PinStore pin_store(cfg.console.pin_file, pin ? std::move(*pin) : std::nullopt);
   core::console::PinGuard guard(pin_store.verifier(), int(cfg.console.pin_attempts), cfg.console.pin_lockout_s * 1000,
                                 steady_ms);
-  console::ConsoleServices services{config, db, &ring, cycle, guard, pin_problem, now_iso};
+  console::ConsoleServices services{config, db, &ring, cycle.control(), guard, pin_problem, now_iso};
   console::ConsoleServer server(services);
   const fs::path socket = args->has("data") ? data / fs::path(cfg.console.socket).filename() : fs::path(cfg.console.socket);
   if (auto st = server.listen(socket.string()); !st) std::fprintf(stderr, "rgbdmon run: console: %s\n", st.message().c_str());

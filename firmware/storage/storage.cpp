@@ -2,6 +2,7 @@
 
 #include "core/common/strings.hpp"
 #include "core/common/thread_scope.hpp"
+#include "firmware/storage/epoch_status.hpp"
 
 namespace firmware::storage {
 
@@ -280,7 +281,7 @@ StorageResult<std::int64_t> Storage::reference() {
 StorageStatus Storage::set_reference(std::int64_t id) {
   auto e = epoch(id);
   if (!e) return e.error();
-  if (e->status == "failed")
+  if (e->status == to_string(EpochStatus::Failed))
     return fail(StorageError::Refused, strprintf("epoch %lld failed (%s): it cannot be the reference", (long long)id,
                                                  e->reason.c_str()));
   const std::string v = std::to_string(id);

@@ -1,0 +1,114 @@
+#include "firmware/cycle/cycle_control.hpp"
+
+#include <utility>
+
+#include "core/common/iso_time.hpp"
+#include "core/common/strings.hpp"
+#include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/cycle/instrument_errors.hpp"
+
+namespace firmware::cycle {
+
+using console::ControlError;
+using core::fail;
+using storage::EventLevel;
+
+StepStatus CycleControl::idle() const {
+  if (c_.state != CycleState::Sleeping)
+    return fail(ControlError::Busy, std::string("epoch cycle is in step ") + to_string(c_.state));
+  return {};
+}
+
+console::ApplianceStatus CycleControl::status() {
+  console::ApplianceStatus s;
+  s.state = to_string(c_.state);
+  if (c_.last.record.id) s.last_epoch = c_.last.record.id;
+  const auto left = std::chrono::duration_cast<std::chrono::seconds>(c_.next_due - c_.dev.schedule_clock->now());
+  s.next_epoch_time = core::iso_utc(c_.now_s() + left.count()).text;
+  return s;
+}
+
+core::Result<console::EpochOutcome, ControlError> CycleControl::run_epoch() {
+  if (auto st = idle(); !st) return st.error();
+  // Called from the console server: no re-entry into it from between the steps.
+  auto hook = std::exchange(c_.between_steps, nullptr);
+  const auto& e = cycle_.run_epoch_now();
+  c_.between_steps = std::move(hook);
+  console::EpochOutcome o;
+  o.epoch_id = e.record.id;
+  o.summary = e.record.status + (e.record.reason.empty() ? "" : " (" + e.record.reason + ")") + ", " +
+              std::to_string(e.record.features) + " features, max |dh| " +
+              core::strprintf("%.3f mm", e.max_abs_dh_mm) + (e.record.alarm ? ", ALARM" : "");
+  if (e.status == storage::EpochStatus::Failed) return fail(ControlError::Failed, o.summary);
+  return o;
+}
+
+core::Result<std::vector<console::LvdtValue>, ControlError> CycleControl::read_lvdt() {
+  if (c_.dev.lvdt)  // without one: Unavailable, busy or not
+    if (auto st = idle(); !st) return st.error();
+  return steps_.lvdt.read_for_console(c_);
+}
+
+core::Result<console::InstrumentInfo, ControlError> CycleControl::ping_instrument() {
+  if (auto st = idle(); !st) return st.error();
+  if (auto st = steps_.power.on(c_); !st) return st.error();
+  auto& ins = *c_.dev.instrument;
+  const auto t0 = c_.dev.step_clock->now();
+  auto r = ins.ping();
+  const auto t1 = c_.dev.step_clock->now();
+  // CSV_GetInstrumentName / CSV_GetInstrumentNo / CSV_GetSWVersion on a GeoCOM instrument
+  auto id = r ? ins.identity()
+              : core::Result<hal::instrument::InstrumentIdentity, hal::instrument::InstrumentError>(r.error());
+  (void)steps_.power.off(c_);
+  if (!r) return fail(from_instrument(r.code()), r.message());
+  console::InstrumentInfo info;
+  info.model = "GeoCOM multi-station";
+  info.firmware = "";
+  if (id) {
+    info.model = id->name + ", instrument no. " + id->serial;
+    info.firmware = id->firmware;
+  } else if (id.code() != hal::instrument::InstrumentError::NotSupported) {
+    return fail(from_instrument(id.code()), id.message());
+  }
+  info.round_trip_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  return info;
+}
+
+core::Result<console::StationCheckReport, ControlError> CycleControl::check_station() {
+  if (auto st = idle(); !st) return st.error();
+  if (auto st = steps_.power.on(c_); !st) return st.error();
+  auto st = steps_.station.measure(c_);
+  (void)steps_.power.off(c_);
+  if (!st) return st.error();
+  return c_.station;
+}
+
+std::vector<console::SelfTestItem> CycleControl::self_test() {
+  std::vector<console::SelfTestItem> items;
+  auto ping = ping_instrument();
+  items.push_back({"instrument", bool(ping), ping ? core::strprintf("%.1f ms round trip", ping->round_trip_ms) : ping.message()});
+  auto lvdt = read_lvdt();
+  items.push_back({"lvdt", lvdt && (*lvdt)[0].state == "ok", lvdt ? (*lvdt)[0].state : lvdt.message()});
+  return items;
+}
+
+void CycleControl::reference_changed(std::int64_t epoch_id) {
+  if (auto st = steps_.reference.load(c_, epoch_id); !st) {
+    c_.event(EventLevel::Error, "reference: " + st.message());
+  } else {
+    c_.event(EventLevel::Info, "reference: epoch " + std::to_string(epoch_id) + " set from the console");
+    if (auto g = steps_.reference.submit_geometry(c_, true); !g) c_.event(EventLevel::Error, "reference: " + g.message());
+  }
+}
+
+void CycleControl::config_changed(const core::config::Config& config) {
+  auto& cfg = c_.config;
+  cfg.schedule_interval_s = config.schedule_interval_s;
+  cfg.station_tolerance_mm = config.station_tolerance_mm;
+  cfg.control_points = config.control_points;
+  c_.station.points.reserve(cfg.control_points.size());
+  cfg.alarm_dh_limit_mm = config.alarm_dh_limit_mm;
+  cfg.alarm_significance = config.alarm_significance;
+}
+
+}  // namespace firmware::cycle
