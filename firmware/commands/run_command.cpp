@@ -7,9 +7,11 @@
 // rgbdmon-sim also the SimBoard (board/sim) for [instrument] protocol = sim. A device that
 // cannot be opened is one line naming it and exit status 1.
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -37,7 +39,14 @@ namespace {
 namespace fs = std::filesystem;
 
 std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+std::atomic<cycle::EpochCycle*> g_cycle{nullptr};
+// SIGTERM: stop after the running epoch; SIGINT (Ctrl-C) also cancels the running epoch
+// (stored as cancelled). EpochCycle::cancel() is one atomic store.
+void on_signal(int sig) {
+  g_stop = true;
+  if (sig == SIGINT)
+    if (auto* c = g_cycle.load()) c->cancel();
+}
 
 int error(const std::string& what) {
   std::fprintf(stderr, "rgbdmon run: %s\n", what.c_str());
@@ -157,6 +166,16 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   // RGBDMON_TRACE=1: the steps and the commits on stderr (the power-loss test's marks)
   const bool trace = std::getenv("RGBDMON_TRACE") != nullptr;
   if (trace) cycle.set_trace([](const char* mark) { std::fprintf(stderr, "rgbdmon trace: %s\n", mark); });
+  // A long step's progress on a terminal (at most once a second).
+  if (isatty(STDERR_FILENO))
+    cycle.set_progress([](const cycle::Progress& p) {
+      if (std::isnan(p.fraction))
+        std::fprintf(stderr, "rgbdmon run: %s: %.0f s\n", p.step, double(p.elapsed.count()) / 1000.0);
+      else
+        std::fprintf(stderr, "rgbdmon run: %s: %.0f s, %.0f %%\n", p.step, double(p.elapsed.count()) / 1000.0,
+                     100.0 * p.fraction);
+    });
+  g_cycle = &cycle;
 
   struct sigaction sa{};
   sa.sa_handler = on_signal;
@@ -178,6 +197,7 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
     next_due_s = std::int64_t(std::time(nullptr)) + cfg.schedule_interval_s;
     print_epoch(cycle.run_epoch_now());
   }
+  g_cycle = nullptr;  // the cycle ends with this function
   // what the last epoch queued leaves before the appliance stops (or powers down)
   if (link && trace) std::fprintf(stderr, "rgbdmon trace: uplink\n");
   if (link)

@@ -21,6 +21,8 @@ StepStatus AcquireStep::run(StepContext& c) {
     return fail(ControlError::Timeout, "the image took longer than " + std::to_string(t.image.count()) + " ms");
   const auto deadline = dev.step_clock->now() + t.acquire;
   for (;;) {
+    if (c.cancelled()) return fail(ControlError::Failed, StepContext::kCancelled);
+    c.progress();
     auto got = dev.importer->poll();
     if (!got) return fail(ControlError::Failed, got.message());
     if (*got) {

@@ -26,6 +26,8 @@ struct CycleSettings {
   // fraction of the accepted points): one mismatched feature must not raise it.
   int alarm_min_points = 3;
   double alarm_min_fraction = 0.005;
+  // Progress lines of a running step at most this often (Progress, EpochCycle::set_progress).
+  std::chrono::milliseconds progress{1000};
   bool reports = true;  // displacements.csv + vectors.png per epoch in <data>/reports/<id>/
 
   // The limit a step is checked against after it ran (0 = the step keeps its own deadline).

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <utility>
 
 namespace firmware::cycle {
@@ -60,8 +61,9 @@ StepStatus EpochCycle::enter(CycleState s) {
   if (c_.dev.watchdog)
     if (auto st = c_.dev.watchdog->kick(); !st) c_.event(EventLevel::Warn, "watchdog: " + st.message());
   c_.state = s;
-  c_.step_start = c_.dev.step_clock->now();  // the steps' limits count from here
+  c_.step_start = c_.last_progress = c_.dev.step_clock->now();  // the steps' limits count from here
   if (c_.trace) c_.trace(to_string(s));
+  if (s < CycleState::Persist && c_.cancelled()) return fail(ControlError::Failed, StepContext::kCancelled);
   StepStatus st = run_step(s);
   const auto limit = c_.settings.limit(s);  // a step that is not cut short is checked afterwards
   if (st && limit.count() > 0 && c_.dev.step_clock->now() - c_.step_start > limit)
@@ -101,6 +103,8 @@ const StoredEpoch& EpochCycle::run_epoch_now() {
   c_.iso_now(last.record.time);
   last.set_status(EpochStatus::Ok);
   c_.processed = false;
+  c_.cancel = false;  // a cancel asks to stop the running epoch, not a later one
+  c_.cycle_thread = std::this_thread::get_id();
   c_.state = CycleState::Wake;  // from here on the console gets Busy
   constexpr CycleState kSteps[] = {CycleState::Wake,        CycleState::PowerOn,  CycleState::WaitInstrument,
                                    CycleState::StationCheck, CycleState::Acquire,  CycleState::ReadLvdt,
@@ -109,9 +113,12 @@ const StoredEpoch& EpochCycle::run_epoch_now() {
     auto st = enter(s);
     if (st) continue;
     const std::string reason = std::string(to_string(s)) + ": " + st.message();
-    if (last.status == EpochStatus::Ok) last.set_status(EpochStatus::Failed);
+    if (c_.cancelled()) last.set_status(EpochStatus::Cancelled);  // whatever the step said
+    else if (last.status == EpochStatus::Ok) last.set_status(EpochStatus::Failed);
     last.record.reason = reason;
-    c_.event(last.status == EpochStatus::Flagged ? EventLevel::Warn : EventLevel::Error, reason);
+    c_.event(last.status == EpochStatus::Flagged || last.status == EpochStatus::Cancelled ? EventLevel::Warn
+                                                                                         : EventLevel::Error,
+             reason);
     if (st.code() == ControlError::Timeout && s >= CycleState::WaitInstrument && s <= CycleState::Acquire)
       c_.power_cycle_next = true;
     break;

@@ -91,6 +91,16 @@ class EpochCycle final : private StepRunner {
   // and "committed <id>" once the epoch is durable (rgbdmon run prints them with
   // RGBDMON_TRACE=1: the power-loss test kills the appliance at these marks).
   void set_trace(std::function<void(const char*)> f) { c_.trace = std::move(f); }
+  // Told the progress of a long step (image and scan, process) at most once per
+  // CycleSettings::progress while it runs.
+  void set_progress(std::function<void(const Progress&)> f) { c_.progress_sink = std::move(f); }
+  // Asks the running epoch to stop: the step running now stops at its next check (the
+  // import wait, the pipeline's stages and loops), the steps after it are not run, and the
+  // epoch is stored as cancelled (reason "<step>: cancelled"); persist, queue and power
+  // down run as for a failed epoch. The next epoch runs as scheduled. Async-signal-safe
+  // (one atomic store): Ctrl-C on rgbdmon run calls it. Without a running epoch it does
+  // nothing.
+  void cancel() { c_.cancel.store(true, std::memory_order_relaxed); }
   // The step limits, retries and alarm support from the next step on (start() reserved the
   // buffers already).
   void set_settings(const CycleSettings& s) { c_.settings = s; }

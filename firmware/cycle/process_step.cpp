@@ -10,8 +10,9 @@ using core::fail;
 
 StepStatus ProcessStep::run(StepContext& c) {
   const auto in = c.input();
-  const core::Deadline deadline = c.step_deadline(c.settings.process);
-  const auto failed = [](const core::Status<core::pipeline::PipelineError>& st) {
+  const core::Deadline deadline = c.step_deadline(c.settings.process, true);  // progress, cancel
+  const auto failed = [&c](const core::Status<core::pipeline::PipelineError>& st) {
+    if (c.cancelled()) return fail(ControlError::Failed, StepContext::kCancelled);
     return fail(st.code() == core::pipeline::PipelineError::TimeLimit ? ControlError::Timeout : ControlError::Failed,
                 st.message());
   };

@@ -36,7 +36,8 @@ core::wire::StationCheck RecordMapper::station_check(storage::EpochStatus s) {
   using core::wire::StationCheck;
   switch (s) {
     case storage::EpochStatus::Flagged: return StationCheck::Failed;
-    case storage::EpochStatus::Failed: return StationCheck::NotRun;
+    case storage::EpochStatus::Failed:
+    case storage::EpochStatus::Cancelled: return StationCheck::NotRun;
     case storage::EpochStatus::Ok: return StationCheck::Ok;
   }
   return StationCheck::NotRun;

@@ -30,7 +30,8 @@ class RecordMapper {
       const core::BoundedVector<core::pipeline::ReferenceFeature>& features);
   core::wire::GeometryHeader geometry_header(const StepContext& c) const;
 
-  // The station check as the uplink reports it: flagged = failed, failed = not run.
+  // The station check as the uplink reports it: flagged = failed, failed or
+  // cancelled = not run.
   static core::wire::StationCheck station_check(storage::EpochStatus s);
 
  private:

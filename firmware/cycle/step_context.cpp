@@ -53,10 +53,26 @@ std::int64_t StepContext::now_s() const {
 
 void StepContext::iso_now(std::string& out) const { out = core::iso_utc(now_s()).text; }
 
-core::Deadline StepContext::step_deadline(std::chrono::milliseconds limit) const {
-  if (limit.count() <= 0) return {};
+core::Deadline StepContext::step_deadline(std::chrono::milliseconds limit, bool watch) {
+  if (limit.count() <= 0 && !watch) return {};
   const auto now = [](const void* c) { return static_cast<const hal::clock::Clock*>(c)->now().time_since_epoch(); };
-  return core::Deadline::at(step_start.time_since_epoch() + limit, limit, now, dev.step_clock);
+  if (!watch) return core::Deadline::at(step_start.time_since_epoch() + limit, limit, now, dev.step_clock);
+  const auto watched = [](const void* p) {
+    auto* c = static_cast<StepContext*>(const_cast<void*>(p));
+    if (c->cancelled()) return core::Deadline::Ticks::max();
+    if (std::this_thread::get_id() == c->cycle_thread) c->progress();  // worker threads only read the clock
+    return c->dev.step_clock->now().time_since_epoch();
+  };
+  const auto until = limit.count() > 0 ? step_start.time_since_epoch() + limit : core::Deadline::Ticks::max();
+  return core::Deadline::at(until, limit, watched, this);
+}
+
+void StepContext::progress(double fraction) {
+  if (!progress_sink || settings.progress.count() <= 0) return;
+  const auto now = dev.step_clock->now();
+  if (now - last_progress < settings.progress) return;
+  last_progress = now;
+  progress_sink({to_string(state), std::chrono::duration_cast<std::chrono::milliseconds>(now - step_start), fraction});
 }
 
 core::pipeline::EpochInput StepContext::input() const {

@@ -4,6 +4,7 @@
 // schedule, and this epoch's data (bundle, image, scan, result, station check, the stored
 // epoch). Every buffer is reserved in reserve() (EpochCycle::start()) from [capacities]:
 // the per-epoch path does not grow the heap.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <thread>
 
 #include "core/common/deadline.hpp"
 #include "core/common/path_buffer.hpp"
@@ -23,6 +25,7 @@
 #include "firmware/cycle/cycle_devices.hpp"
 #include "firmware/cycle/cycle_state.hpp"
 #include "firmware/cycle/image_download.hpp"
+#include "firmware/cycle/progress.hpp"
 #include "firmware/cycle/stored_epoch.hpp"
 #include "firmware/storage/event_level.hpp"
 #include "firmware/storage/raw_ring.hpp"
@@ -46,9 +49,19 @@ struct StepContext {
   std::int64_t now_s() const;
   void iso_now(std::string& out) const;
   // A deadline `limit` after the running step started, on the step clock (none for 0).
-  core::Deadline step_deadline(std::chrono::milliseconds limit) const;
+  // When `watch`, reading its clock on the cycle's thread also reports progress, and a
+  // cancelled epoch makes it expire at once (the pipeline then stops between its stages
+  // or in its loops; the step sees cancelled()).
+  core::Deadline step_deadline(std::chrono::milliseconds limit, bool watch = false);
   // The loaded bundle as the pipeline's input.
   core::pipeline::EpochInput input() const;
+  // The running step's progress (fraction NaN = not known) to the owner's sink, at most once
+  // per settings.progress; the first a full interval after the step started.
+  void progress(double fraction = NAN);
+  // The running epoch was asked to stop (EpochCycle::cancel()); steps that wait or compute
+  // long check it and fail with kCancelled.
+  bool cancelled() const { return cancel.load(std::memory_order_relaxed); }
+  static constexpr const char* kCancelled = "cancelled";
 
   // Fixed at start-up (config_changed() updates the schedule, station and alarm settings).
   core::config::Config config;
@@ -59,6 +72,9 @@ struct StepContext {
   CycleSettings settings;
   std::function<void()> between_steps;       // the owner's hook (ConsoleServer::poll_once)
   std::function<void(const char*)> trace;    // step names and marks (EpochCycle::set_trace)
+  std::function<void(const Progress&)> progress_sink;  // EpochCycle::set_progress
+  std::atomic<bool> cancel{false};           // set from a signal handler or the console
+  std::thread::id cycle_thread;              // the thread that runs the steps (start())
 
   // The schedule and the appliance's state.
   CycleState state = CycleState::Sleeping;
@@ -66,6 +82,7 @@ struct StepContext {
   std::int64_t time_base_s = 0;
   hal::clock::TimePoint next_due{};
   hal::clock::TimePoint step_start{};  // of the running step, on the step clock
+  hal::clock::TimePoint last_progress{};  // of the running step's last progress line
   bool power_cycle_next = false;       // the instrument stopped answering: cycle its power
   std::int64_t reference_id = 0;
   std::string last_epoch_time;         // of the newest stored epoch (a clock that went back shows)

@@ -7,6 +7,7 @@ const char* to_string(EpochStatus s) {
     case EpochStatus::Ok: return "ok";
     case EpochStatus::Flagged: return "flagged";
     case EpochStatus::Failed: return "failed";
+    case EpochStatus::Cancelled: return "cancelled";
   }
   return "failed";
 }

@@ -9,7 +9,7 @@ namespace firmware::storage {
 struct EpochRecord {
   std::int64_t id = 0;  // 0 on add_epoch() = the next free id
   std::string time;     // ISO 8601 UTC
-  std::string status;   // "ok", "flagged" (e.g. station moved), "failed"
+  std::string status;   // "ok", "flagged" (e.g. station moved), "failed", "cancelled" (EpochStatus)
   std::string reason;   // why flagged or failed; "" when ok
   std::int64_t features = 0;
   std::optional<double> mean_dh_mm, max_dh_mm, lvdt_mm;

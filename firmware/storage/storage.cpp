@@ -281,9 +281,9 @@ StorageResult<std::int64_t> Storage::reference() {
 StorageStatus Storage::set_reference(std::int64_t id) {
   auto e = epoch(id);
   if (!e) return e.error();
-  if (e->status == to_string(EpochStatus::Failed))
-    return fail(StorageError::Refused, strprintf("epoch %lld failed (%s): it cannot be the reference", (long long)id,
-                                                 e->reason.c_str()));
+  if (e->status == to_string(EpochStatus::Failed) || e->status == to_string(EpochStatus::Cancelled))
+    return fail(StorageError::Refused, strprintf("epoch %lld %s (%s): it cannot be the reference", (long long)id,
+                                                 e->status.c_str(), e->reason.c_str()));
   const std::string v = std::to_string(id);
   set_setting_.bind(1, std::string_view("reference_epoch")).bind(2, std::string_view(v));
   return done(set_setting_, "set reference");

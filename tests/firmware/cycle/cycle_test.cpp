@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "board/sim/sim_board.hpp"
@@ -30,7 +31,8 @@ struct Rig {
   std::unique_ptr<board::sim::SimBoard> board;
   std::unique_ptr<cycle::EpochCycle> cycle;
 
-  explicit Rig(board::sim::SimBoardOptions opt = {}) : data(tmp.file("data")) {
+  explicit Rig(board::sim::SimBoardOptions opt = {}, std::function<void(cycle::CycleSettings&)> tune = {})
+      : data(tmp.file("data")) {
     fs::create_directories(data);
     EXPECT_TRUE(db.open(data / "rgbdmon.db"));
     EXPECT_TRUE(ring.open(data / "raw", 64u << 20, 32));
@@ -46,6 +48,7 @@ struct Rig {
     s.acquire = std::chrono::milliseconds(20000);
     s.power_settle = std::chrono::milliseconds(20);
     s.reports = false;
+    if (tune) tune(s);
     cycle = std::make_unique<cycle::EpochCycle>(cfg, board->devices(), db, ring, data, s);
     auto cs = cycle->start();
     EXPECT_TRUE(cs) << (cs ? "" : cs.message());
@@ -259,4 +262,76 @@ TEST(EpochCycle, BadImageBlockFailsTheEpochAndStoresNoImage) {
   r.cycle->sleep_until_next();
   const auto next = r.cycle->run_epoch_now();
   EXPECT_EQ(next.record.status, "ok") << next.record.reason;
+}
+
+// #15 item 1: a long step's progress, at most once per interval, and a cancelled epoch.
+TEST(EpochCycle, LongStepsReportProgressAtMostOncePerInterval) {
+  board::sim::SimBoardOptions opt;
+  opt.loads_mm = {0, 4};
+  Rig r(opt, [](cycle::CycleSettings& s) { s.progress = std::chrono::milliseconds(20); });
+  struct Line {
+    std::string step;
+    std::chrono::milliseconds elapsed;
+  };
+  std::vector<Line> lines;
+  r.cycle->set_progress([&](const cycle::Progress& p) { lines.push_back({p.step, p.elapsed}); });
+  ASSERT_EQ(r.cycle->run_epoch_now().record.status, "ok");
+  r.cycle->sleep_until_next();
+  lines.clear();
+  const auto e = r.cycle->run_epoch_now();
+  ASSERT_EQ(e.record.status, "ok") << e.record.reason;
+  int process = 0;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    process += lines[i].step == "process";
+    EXPECT_GE(lines[i].elapsed.count(), 20) << lines[i].step << ": the first line one interval after the start";
+    if (i && lines[i].step == lines[i - 1].step) {
+      EXPECT_GE((lines[i].elapsed - lines[i - 1].elapsed).count(), 20) << lines[i].step << " line " << i;
+    }
+  }
+  EXPECT_GE(process, 2) << "progress lines while the epoch is processed";
+}
+
+TEST(EpochCycle, CancelledWhileProcessingIsStoredAsCancelledAndTheNextEpochRuns) {
+  board::sim::SimBoardOptions opt;
+  opt.loads_mm = {0, 4, 4};
+  Rig r(opt, [](cycle::CycleSettings& s) { s.progress = std::chrono::milliseconds(20); });
+  const auto ref = r.cycle->run_epoch_now();
+  ASSERT_EQ(ref.record.status, "ok");
+  r.cycle->cancel();  // no epoch running: nothing to cancel
+  r.cycle->sleep_until_next();
+  r.cycle->set_progress([&](const cycle::Progress& p) {
+    if (std::string(p.step) == "process") r.cycle->cancel();
+  });
+  const auto e = r.cycle->run_epoch_now();
+  EXPECT_EQ(e.record.status, "cancelled");
+  EXPECT_EQ(e.record.reason, "process: cancelled");
+  EXPECT_FALSE(e.record.mean_dh_mm.has_value());
+  auto stored = r.db.epoch(e.record.id);
+  ASSERT_TRUE(stored);
+  EXPECT_EQ(stored->status, "cancelled");
+  EXPECT_EQ(*r.db.result_count(e.record.id), 0);
+  EXPECT_TRUE(r.has_event("process: cancelled"));
+  EXPECT_FALSE(r.board->gpio().level("INSTR_PWR")) << "instrument powered down after a cancelled epoch";
+  EXPECT_FALSE(r.db.set_reference(e.record.id)) << "a cancelled epoch cannot be the reference";
+  r.cycle->set_progress(nullptr);
+  r.cycle->sleep_until_next();
+  const auto next = r.cycle->run_epoch_now();
+  EXPECT_EQ(next.record.status, "ok") << next.record.reason;
+  EXPECT_GT(next.record.features, 100);
+  EXPECT_EQ(r.cycle->reference_epoch(), ref.record.id);
+}
+
+TEST(EpochCycle, CancelledBetweenStepsRunsNoFurtherStep) {
+  board::sim::SimBoardOptions opt;
+  opt.loads_mm = {0};
+  Rig r(opt);
+  r.cycle->set_between_steps([&] {
+    if (r.cycle->state() == cycle::CycleState::StationCheck) r.cycle->cancel();
+  });
+  const auto e = r.cycle->run_epoch_now();
+  EXPECT_EQ(e.record.status, "cancelled");
+  EXPECT_EQ(e.record.reason, "image and scan: cancelled");
+  EXPECT_EQ(r.board->station().exports(), 0) << "no image taken";
+  EXPECT_EQ(r.cycle->reference_epoch(), 0) << "a cancelled epoch does not become the reference";
+  EXPECT_FALSE(r.board->gpio().level("INSTR_PWR"));
 }

@@ -1,0 +1,17 @@
+#pragma once
+// Progress of a long step, for the people watching (the console, rgbdmon run's stderr):
+// the step's name, the time since it started and, where the step knows it, the fraction
+// done. StepContext::progress() hands it on at most once per progress interval
+// (CycleSettings::progress, 1 s) to the owner's sink (EpochCycle::set_progress).
+#include <chrono>
+#include <cmath>
+
+namespace firmware::cycle {
+
+struct Progress {
+  const char* step = "";               // to_string(CycleState)
+  std::chrono::milliseconds elapsed{0};  // since the step started
+  double fraction = NAN;               // 0..1, NaN = not known
+};
+
+}  // namespace firmware::cycle
