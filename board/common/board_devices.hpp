@@ -1,8 +1,10 @@
 #pragma once
 // What a board wires for the epoch cycle: the devices behind the hal interfaces. Every
-// pointer is required except lvdt (no contact sensor), alarm_out, sensor_power, status_led,
+// pointer is required except the lvdt channels (none: no contact sensor), alarm_out, sensor_power, status_led,
 // wake_in (the board has no such line) and watchdog. The cycle adds what is not a device
 // (firmware/cycle/cycle_devices.hpp: the uplink).
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -16,10 +18,16 @@
 
 namespace board::common {
 
+// One LVDT channel ([lvdt] channel lines, docs/config.md): its id and its driver.
+struct LvdtChannel {
+  std::string id;  // the sensor's id in the epoch bundles and records ("LVDT1")
+  hal::lvdt::DisplacementSensor* sensor = nullptr;
+};
+
 struct BoardDevices {
   hal::instrument::MultiStation* instrument = nullptr;
-  hal::lvdt::DisplacementSensor* lvdt = nullptr;
-  std::string lvdt_id = "LVDT1";  // the sensor's id in the epoch bundles
+  std::array<LvdtChannel, hal::lvdt::kMaxChannels> lvdt{};  // the first lvdt_count are wired
+  size_t lvdt_count = 0;
   hal::gpio::GpioLine* instrument_power = nullptr;
   hal::gpio::GpioLine* alarm_out = nullptr;
   hal::gpio::GpioLine* sensor_power = nullptr;  // the LVDT's power: on for each reading

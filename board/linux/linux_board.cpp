@@ -8,6 +8,7 @@
 #include "hal/import/import_station.hpp"
 #include "hal/geocom/geocom_instrument.hpp"
 #include "hal/lvdt/ascii_lvdt.hpp"
+#include "hal/lvdt/channel_config.hpp"
 #include "hal/lvdt/modbus_lvdt.hpp"
 #include "hal/serial/libserialport_port.hpp"
 
@@ -31,6 +32,7 @@ core::Error<DeviceError> named(const char* what, const core::Error<DeviceError>&
 
 LinuxBoard::LinuxBoard(const core::config::Config& config, const fs::path& data_dir, LineOpener lines)
     : cfg_(config), store_dir_(data_dir / "incoming"), lines_(std::move(lines)) {
+  if (cfg_.lvdt.channels.empty()) cfg_.lvdt.channels.push_back(cfg_.lvdt.key_channel());  // a Config made in code
   if (!lines_)
     lines_ = [this](const std::string& name, hal::gpio::Direction direction)
         -> core::Result<std::unique_ptr<hal::gpio::GpioLine>, DeviceError> {
@@ -83,22 +85,27 @@ core::Status<DeviceError> LinuxBoard::start() {
     watch = ins.path;
   }
 
-  lvdt_port_ = std::make_unique<hal::serial::LibSerialPort>(hal::serial::SerialConfig{lv.path, int(lv.baud)}, clock_);
+  auto ls = hal::lvdt::lvdt_serial_config(lv);
+  if (!ls) return ls.error();
+  lvdt_port_ = std::make_unique<hal::serial::LibSerialPort>(*ls, clock_);
   if (auto st = lvdt_port_->open(); !st) return named("lvdt", st.error());
   const std::chrono::milliseconds timeout(cfg_.cycle.lvdt_ms);
-  if (lv.protocol == "modbus") {
-    hal::lvdt::ModbusLvdtConfig mc;
-    mc.slave = uint8_t(lv.address);
-    mc.function = uint8_t(lv.function);
-    mc.address = uint16_t(lv.reg);
-    mc.order = lv.word_order == "lsw_first" ? hal::lvdt::WordOrder::LowFirst : hal::lvdt::WordOrder::HighFirst;
-    mc.scale = lv.scale;
-    mc.timeout = timeout;
-    lvdt_ = std::make_unique<hal::lvdt::ModbusLvdt>(*lvdt_port_, clock_, mc);
-  } else {  // ascii
-    hal::lvdt::AsciiLvdtConfig ac;
-    ac.timeout = timeout;
-    lvdt_ = std::make_unique<hal::lvdt::AsciiLvdt>(*lvdt_port_, clock_, ac);
+  if (lv.protocol == "ascii" && lv.channels.size() > 1)
+    return core::fail(DeviceError::BadConfig, "[lvdt] channel: protocol = ascii reads one gauge per line, " +
+                                                  std::to_string(lv.channels.size()) + " channels configured");
+  lvdt_count_ = 0;
+  for (const auto& ch : lv.channels) {  // at most hal::lvdt::kMaxChannels (the loader's limit)
+    if (lvdt_count_ == lvdt_.size()) return core::fail(DeviceError::BadConfig, "[lvdt] channel: too many channels");
+    auto& slot = lvdt_[lvdt_count_++];
+    if (lv.protocol == "modbus") {
+      auto mc = hal::lvdt::modbus_channel_config(ch, timeout);
+      if (!mc) return mc.error();
+      slot = std::make_unique<hal::lvdt::ModbusLvdt>(*lvdt_port_, clock_, *mc);
+    } else {  // ascii: one gauge per line
+      hal::lvdt::AsciiLvdtConfig ac;
+      ac.timeout = timeout;
+      slot = std::make_unique<hal::lvdt::AsciiLvdt>(*lvdt_port_, clock_, ac);
+    }
   }
 
   const auto& g = cfg_.gpio;
@@ -135,7 +142,8 @@ core::Status<DeviceError> LinuxBoard::start() {
 board::common::BoardDevices LinuxBoard::devices() {
   board::common::BoardDevices d;
   d.instrument = instrument_.get();
-  d.lvdt = lvdt_.get();
+  for (size_t i = 0; i < lvdt_count_; ++i) d.lvdt[i] = {cfg_.lvdt.channels[i].id, lvdt_[i].get()};
+  d.lvdt_count = lvdt_count_;
   d.instrument_power = power_.get();
   d.alarm_out = alarm_.get();
   d.sensor_power = sensor_power_.get();

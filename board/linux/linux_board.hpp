@@ -5,9 +5,10 @@
 //                exports (image + scan bundles or JobXML jobs) arrive in [instrument]
 //                import_dir;
 //                protocol = bundle: ImportStation; path is the directory watched for exports.
-//   [lvdt]       protocol = modbus: ModbusLvdt (address, function, register, word order,
-//                scale); ascii: AsciiLvdt; both over LibSerialPort, reply timeout
-//                [cycle] lvdt_ms.
+//   [lvdt]       protocol = modbus: one ModbusLvdt per channel (address, function,
+//                register, type, word order, scale, offset; hal/lvdt/channel_config.hpp);
+//                ascii: AsciiLvdt; all over one LibSerialPort (path, baud, framing), reply
+//                timeout [cycle] lvdt_ms.
 //   [gpio]       instrument_power, sensor_power, status_led, alarm_out (outputs, off at
 //                start) and wake_in (input) by chip + line name through libgpiod
 //                (GpiodLine); a line named "none" is absent (AbsentLine for the instrument's
@@ -23,6 +24,7 @@
 // Imported epochs are moved to <data>/incoming. [instrument]/[lvdt] protocol = sim and
 // [gpio] chip = sim belong to board::sim::SimBoard (rgbdmon-sim), never to this one. start() opens every device; a missing one is one error naming the device.
 // A value "none" or empty means absent for the GPIO lines, the watchdog and the RTC.
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -77,7 +79,8 @@ class LinuxBoard final : public board::common::Board {
   std::unique_ptr<hal::watchdog::LinuxWatchdog> watchdog_;
   std::unique_ptr<hal::serial::SerialPort> instrument_port_, lvdt_port_;
   std::unique_ptr<hal::instrument::MultiStation> instrument_;
-  std::unique_ptr<hal::lvdt::DisplacementSensor> lvdt_;
+  std::array<std::unique_ptr<hal::lvdt::DisplacementSensor>, hal::lvdt::kMaxChannels> lvdt_;  // one per channel
+  size_t lvdt_count_ = 0;
   LineOpener lines_;
   std::unique_ptr<hal::gpio::GpioLine> power_, alarm_, sensor_power_, status_led_, wake_in_;
   std::unique_ptr<hal::import::BundleImporter> importer_;

@@ -1,6 +1,7 @@
 #include "board/sim/sim_board.hpp"
 
 #include "board/linux/linux_board.hpp"
+#include "hal/lvdt/channel_config.hpp"
 
 namespace board::sim {
 
@@ -38,7 +39,9 @@ SimBoard::SimBoard(const core::config::Config& config, const fs::path& data_dir,
       dev_dir_(data_dir / "dev"),
       import_dir_(data_dir / "import"),
       store_dir_(data_dir / "incoming"),
-      chip_(line_names(config.gpio)) {}
+      chip_(line_names(config.gpio)) {
+  if (cfg_.lvdt.channels.empty()) cfg_.lvdt.channels.push_back(cfg_.lvdt.key_channel());  // a Config made in code
+}
 
 SimBoard::~SimBoard() = default;
 
@@ -59,11 +62,22 @@ core::Status<DeviceError> SimBoard::start() {
   else
     for (const auto& cp : cfg_.control_points) scene.targets.push_back({cp.x, cp.y, cp.h});
   geocom_ = std::make_unique<hal::geocom::sim::SimGeoComDevice>((dev_dir_ / "geocom").string(), scene);
-  hal::lvdt::SimLvdtConfig lc;
-  lc.slave = uint8_t(cfg_.lvdt.address);
-  lc.address = uint16_t(cfg_.lvdt.reg);
-  lc.order = cfg_.lvdt.word_order == "lsw_first" ? hal::lvdt::WordOrder::LowFirst : hal::lvdt::WordOrder::HighFirst;
-  lvdt_dev_ = std::make_unique<hal::lvdt::SimModbusLvdt>((dev_dir_ / "lvdt").string(), lc);
+  // Every configured channel on one simulated bus, each channel its own driver.
+  const std::chrono::milliseconds lvdt_timeout = hal::lvdt::ModbusLvdtConfig{}.timeout;  // the driver's default, as before
+  std::array<hal::lvdt::SimLvdtConfig, hal::lvdt::kMaxChannels> sim_channels{};
+  lvdt_count_ = 0;
+  for (const auto& ch : cfg_.lvdt.channels) {
+    if (lvdt_count_ == lvdt_.size()) return core::fail(DeviceError::BadConfig, "[lvdt] channel: too many channels");
+    auto mc = hal::lvdt::modbus_channel_config(ch, lvdt_timeout);
+    if (!mc) return mc.error();
+    lvdt_config_[lvdt_count_] = *mc;
+    sim_channels[lvdt_count_++] = hal::lvdt::sim_channel_for(*mc);
+  }
+  auto ls = hal::lvdt::lvdt_serial_config(cfg_.lvdt);
+  if (!ls) return ls.error();
+  lvdt_dev_ = std::make_unique<hal::lvdt::SimModbusLvdt>(
+      (dev_dir_ / "lvdt").string(), std::span<const hal::lvdt::SimLvdtConfig>(sim_channels.data(), lvdt_count_),
+      hal::lvdt::SimLineFraming{ls->parity, ls->stop_bits});
   if (auto st = geocom_->start(); !st) return st;
   if (auto st = lvdt_dev_->start(); !st) return st;
 
@@ -71,10 +85,8 @@ core::Status<DeviceError> SimBoard::start() {
   gs.path = geocom_->path();
   gs.baud = int(cfg_.instrument.baud);
   geocom_port_ = std::make_unique<hal::serial::TermiosSerialPort>(gs, steady_);
-  hal::serial::SerialConfig ls;
-  ls.path = lvdt_dev_->path();
-  ls.baud = int(cfg_.lvdt.baud);
-  lvdt_port_ = std::make_unique<hal::serial::TermiosSerialPort>(ls, steady_);
+  ls->path = lvdt_dev_->path();
+  lvdt_port_ = std::make_unique<hal::serial::TermiosSerialPort>(*ls, steady_);
   if (auto st = geocom_port_->open(); !st) return st;
   if (auto st = lvdt_port_->open(); !st) return st;
 
@@ -86,14 +98,9 @@ core::Status<DeviceError> SimBoard::start() {
   gc.download_images = ftr;
   gc.block_timeout = opt_.reply_timeout;
   instrument_ = std::make_unique<hal::geocom::GeoComInstrument>(*geocom_port_, steady_, gc);
-  hal::lvdt::ModbusLvdtConfig mc;
-  mc.slave = lc.slave;
-  mc.function = uint8_t(cfg_.lvdt.function);
-  mc.address = lc.address;
-  mc.order = lc.order;
-  mc.scale = cfg_.lvdt.scale;
-  lvdt_ = std::make_unique<hal::lvdt::ModbusLvdt>(*lvdt_port_, steady_, mc);
-  station_ = std::make_unique<SimExportingStation>(*instrument_, *sim_, lvdt_dev_->state(), import_dir_,
+  for (size_t i = 0; i < lvdt_count_; ++i)
+    lvdt_[i] = std::make_unique<hal::lvdt::ModbusLvdt>(*lvdt_port_, steady_, lvdt_config_[i]);
+  station_ = std::make_unique<SimExportingStation>(*instrument_, *sim_, *lvdt_dev_, import_dir_,
                                                    ftr ? geocom_.get() : nullptr);
 
   auto power = chip_.line(cfg_.gpio.instrument_power, hal::gpio::Direction::Output);
@@ -118,7 +125,8 @@ core::Status<DeviceError> SimBoard::start() {
 board::common::BoardDevices SimBoard::devices() {
   board::common::BoardDevices d;
   d.instrument = station_.get();
-  d.lvdt = lvdt_.get();
+  for (size_t i = 0; i < lvdt_count_; ++i) d.lvdt[i] = {cfg_.lvdt.channels[i].id, lvdt_[i].get()};
+  d.lvdt_count = lvdt_count_;
   d.instrument_power = power_.get();
   d.alarm_out = alarm_ ? &*alarm_ : nullptr;
   d.importer = importer_.get();

@@ -80,7 +80,9 @@ class SimBoard final : public board::common::Board {
   hal::simdev::SimGpioChip chip_;
   std::unique_ptr<hal::serial::TermiosSerialPort> geocom_port_, lvdt_port_;
   std::unique_ptr<hal::geocom::GeoComInstrument> instrument_;
-  std::unique_ptr<hal::lvdt::ModbusLvdt> lvdt_;
+  std::array<hal::lvdt::ModbusLvdtConfig, hal::lvdt::kMaxChannels> lvdt_config_{};
+  std::array<std::unique_ptr<hal::lvdt::ModbusLvdt>, hal::lvdt::kMaxChannels> lvdt_;  // one per channel
+  size_t lvdt_count_ = 0;
   std::unique_ptr<SimExportingStation> station_;
   std::unique_ptr<SimPowerLine> power_;
   std::optional<hal::simdev::SimGpioLine> alarm_;

@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 using hal::instrument::InstrumentError;
 
 SimExportingStation::SimExportingStation(hal::instrument::MultiStation& driver, hal::sim::Simulator& sim,
-                                         hal::lvdt::SimLvdtState& lvdt, fs::path export_dir,
+                                         hal::lvdt::SimModbusLvdt& lvdt, fs::path export_dir,
                                          hal::geocom::sim::SimGeoComDevice* image_card)
     : driver_(driver), sim_(sim), lvdt_(lvdt), export_dir_(std::move(export_dir)), card_(image_card) {}
 
@@ -51,8 +51,10 @@ core::Status<InstrumentError> SimExportingStation::take_image() {
   if (ec) return core::fail(InstrumentError::Io, "simulated export: " + final_dir.string() + ": " + ec.message());
   report_ = *rep;
   ++exports_;
-  if (lvdt_fault_ == hal::lvdt::LvdtStatus::Ok) lvdt_.set(rep->lvdt_mm);
-  else lvdt_.set(0, lvdt_fault_);
+  for (size_t i = 0; i < lvdt_.channel_count(); ++i) {
+    if (lvdt_fault_ == hal::lvdt::LvdtStatus::Ok) lvdt_.state(i).set(rep->lvdt_mm);
+    else lvdt_.state(i).set(0, lvdt_fault_);
+  }
   return {};
 }
 

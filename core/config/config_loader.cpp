@@ -106,22 +106,24 @@ ConfigStatus check_known(const IniDocument& d) {
   const auto& entries = d.entries();
   for (size_t i = 0; i < entries.size(); ++i) {
     const auto& e = entries[i];
-    if (e.section == kPointSection && e.key == kPointKey) continue;
+    if ((e.section == kPointSection && e.key == kPointKey) || (e.section == kLvdtSection && e.key == kLvdtChannelKey))
+      continue;
     if (find_field(e.section, e.key)) {
       // Within one file a field is set once: a second line is a leftover or a paste error, and
       // which one counts would be a guess (a later file overriding an earlier one is intended).
       for (size_t j = 0; j < i; ++j)
         if (entries[j].section == e.section && entries[j].key == e.key)
           return fail(ConfigError::Duplicate,
-                      strprintf("%s[%s] %s is set twice in this file (first at line %d; only [%s] %s repeats)",
+                      strprintf("%s[%s] %s is set twice in this file (first at line %d; only [%s] %s and [%s] %s repeat)",
                                 where(d, e).c_str(), e.section.c_str(), e.key.c_str(), entries[j].line,
-                                kPointSection, kPointKey));
+                                kPointSection, kPointKey, kLvdtSection, kLvdtChannelKey));
       continue;
     }
     std::string known;
     for (const auto& f : schema())
       if (e.section == f.section) known += (known.empty() ? "" : ", ") + std::string(f.key);
     if (e.section == kPointSection) known += std::string(", ") + kPointKey;
+    if (e.section == kLvdtSection) known += std::string(", ") + kLvdtChannelKey;
     if (known.empty()) {
       std::string sections;
       for (const auto& f : schema())
@@ -137,16 +139,10 @@ ConfigStatus check_known(const IniDocument& d) {
   return {};
 }
 
-// "NAME X Y H" with a unique name of 1..16 characters and finite coordinates.
-ConfigStatus parse_point(const IniDocument& d, const IniDocument::Entry& e, Config& c) {
-  const auto bad = [&](const char* what) -> ConfigStatus {
-    return fail(ConfigError::BadValue, strprintf("%s[station] point = '%s': %s (allowed: NAME X Y H, name of 1 .. 16 "
-                                                 "characters, coordinates in metres)",
-                                                 where(d, e).c_str(), e.value.c_str(), what));
-  };
+// The words of a value, split at blanks and tabs.
+std::vector<std::string> words(const std::string& v) {
   std::vector<std::string> parts;
   size_t pos = 0;
-  const std::string& v = e.value;
   while (pos < v.size()) {
     while (pos < v.size() && (v[pos] == ' ' || v[pos] == '\t')) ++pos;
     size_t end = pos;
@@ -154,6 +150,17 @@ ConfigStatus parse_point(const IniDocument& d, const IniDocument::Entry& e, Conf
     if (end > pos) parts.push_back(v.substr(pos, end - pos));
     pos = end;
   }
+  return parts;
+}
+
+// "NAME X Y H" with a unique name of 1..16 characters and finite coordinates.
+ConfigStatus parse_point(const IniDocument& d, const IniDocument::Entry& e, Config& c) {
+  const auto bad = [&](const char* what) -> ConfigStatus {
+    return fail(ConfigError::BadValue, strprintf("%s[station] point = '%s': %s (allowed: NAME X Y H, name of 1 .. 16 "
+                                                 "characters, coordinates in metres)",
+                                                 where(d, e).c_str(), e.value.c_str(), what));
+  };
+  const std::vector<std::string> parts = words(e.value);
   if (parts.size() != 4) return bad("expected 4 fields");
   if (parts[0].size() > 16) return bad("name too long");
   ControlPoint p{parts[0]};
@@ -165,6 +172,44 @@ ConfigStatus parse_point(const IniDocument& d, const IniDocument::Entry& e, Conf
     return fail(ConfigError::OutOfRange, strprintf("%s[station] point: more than %zu control points",
                                                    where(d, e).c_str(), kMaxControlPoints));
   c.control_points.push_back(std::move(p));
+  return {};
+}
+
+// "ID key=value ..." with a unique id of 1..15 characters; the keys are the [lvdt] keys
+// below, each checked as that key (its range, its choices), the [lvdt] values the defaults.
+constexpr const char* kChannelKeys[] = {"address", "function", "register", "type", "word_order",
+                                        "scale", "offset", "status_register"};
+
+ConfigStatus parse_lvdt_channel(const IniDocument& d, const IniDocument::Entry& e, Config& c) {
+  const auto bad = [&](ConfigError code, const std::string& what) -> ConfigStatus {
+    std::string keys;
+    for (const char* k : kChannelKeys) keys += std::string(keys.empty() ? "" : " ") + k + "=";
+    return fail(code, strprintf("%s[lvdt] channel = '%s': %s (allowed: ID of 1 .. 15 characters A-Z a-z 0-9 - _ ., "
+                                "then any of %s)",
+                                where(d, e).c_str(), e.value.c_str(), what.c_str(), keys.c_str()));
+  };
+  const std::vector<std::string> parts = words(e.value);
+  if (parts.empty()) return bad(ConfigError::BadValue, "no channel id");
+  const std::string& id = parts[0];
+  if (id.size() > 15 || id.find('=') != std::string::npos ||
+      id.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_.") != std::string::npos)
+    return bad(ConfigError::BadValue, "'" + id + "' is not a channel id");
+  for (const auto& ch : c.lvdt.channels)
+    if (ch.id == id) return bad(ConfigError::BadValue, "duplicate channel id " + id);
+  if (c.lvdt.channels.size() >= kMaxLvdtChannels)
+    return bad(ConfigError::OutOfRange, strprintf("more than %zu channels", kMaxLvdtChannels));
+  Config tmp;
+  tmp.lvdt = c.lvdt;  // the [lvdt] keys are the defaults
+  for (size_t i = 1; i < parts.size(); ++i) {
+    const size_t eq = parts[i].find('=');
+    const std::string key = parts[i].substr(0, eq);
+    bool known = false;
+    for (const char* k : kChannelKeys) known = known || key == k;
+    if (eq == std::string::npos || !known) return bad(ConfigError::UnknownKey, "unknown channel key '" + key + "'");
+    if (auto st = assign(*find_field(kLvdtSection, key.c_str()), parts[i].substr(eq + 1), "", &tmp); !st)
+      return bad(st.code(), st.message());
+  }
+  c.lvdt.channels.push_back(tmp.lvdt.key_channel(id));
   return {};
 }
 
@@ -201,6 +246,17 @@ ConfigResult<Config> build_config(std::span<const IniDocument* const> docs) {
       }
     if (any) break;
   }
+  // The LVDT channels likewise; none = one channel LVDT1 of the [lvdt] keys.
+  for (size_t i = docs.size(); i-- > 0;) {
+    bool any = false;
+    for (const auto& e : docs[i]->entries())
+      if (e.section == kLvdtSection && e.key == kLvdtChannelKey) {
+        any = true;
+        if (auto st = parse_lvdt_channel(*docs[i], e, c); !st) return st.error();
+      }
+    if (any) break;
+  }
+  if (c.lvdt.channels.empty()) c.lvdt.channels.push_back(c.lvdt.key_channel());
   return c;
 }
 
@@ -231,6 +287,11 @@ std::vector<std::string> render_config(const Config& c) {
     out.push_back(std::string(f.section) + "." + f.key + " = " + format_value(f, c));
   for (const auto& p : c.control_points)
     out.push_back(strprintf("station.point = %s %.4f %.4f %.4f", p.name.c_str(), p.x, p.y, p.h));
+  for (const auto& ch : c.lvdt.channels)
+    out.push_back(strprintf("lvdt.channel = %s address=%lld function=%lld register=%lld type=%s word_order=%s scale=%g "
+                            "offset=%g status_register=%s",
+                            ch.id.c_str(), (long long)ch.address, (long long)ch.function, (long long)ch.reg,
+                            ch.type.c_str(), ch.word_order.c_str(), ch.scale, ch.offset, ch.status_register.c_str()));
   return out;
 }
 

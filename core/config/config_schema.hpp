@@ -36,6 +36,12 @@ inline constexpr const char* kPointSection = "station";
 inline constexpr const char* kPointKey = "point";
 inline constexpr size_t kMaxControlPoints = 16;
 
+// The repeated key of the LVDT channels (not in the table: a list, parsed by
+// lvdt_channels.hpp), and the data types a channel's registers can hold.
+inline constexpr const char* kLvdtSection = "lvdt";
+inline constexpr const char* kLvdtChannelKey = "channel";
+inline constexpr const char* kLvdtTypes = "int16|uint16|int32|float32";
+
 std::span<const FieldSpec> schema();
 const FieldSpec* find_field(std::string_view section, std::string_view key);
 // "integer 60 .. 604800 s", "one of geocom|bundle|sim", "text of 1 .. 32 characters".

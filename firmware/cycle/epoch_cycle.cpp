@@ -28,6 +28,7 @@ namespace {
 
 constexpr int kThumbnailWidth = 640;          // the office map's reference picture
 constexpr size_t kThumbnailBytes = 30000;     // its JPEG at most (UplinkConfig::max_thumbnail_bytes)
+using LvdtResult = core::Result<hal::lvdt::Displacement, hal::lvdt::SensorError>;
 
 // A deadline `limit` after `start` on the step clock (none for a limit of 0).
 core::Deadline step_deadline(const hal::clock::Clock& clock, hal::clock::TimePoint start,
@@ -52,17 +53,22 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// One LVDT reading with the sensor powered for it: sensor_power on, the warm-up, the
-// reading (power_down() switches it off again; a board without the line reads at once).
-core::Result<hal::lvdt::Displacement, hal::lvdt::SensorError> read_powered(const CycleDevices& d,
-                                                                              std::chrono::milliseconds warmup) {
+// Every LVDT channel's reading with the sensors powered once for them: sensor_power on,
+// the warm-up, each channel's reading handed to each(i, result) (power_down() switches it
+// off again; a board without the line reads at once). A failed power-on is every
+// channel's error.
+template <class F>
+void read_powered(const CycleDevices& d, std::chrono::milliseconds warmup, F&& each) {
   if (d.sensor_power) {
-    if (auto st = d.sensor_power->set(true); !st) return fail(hal::lvdt::SensorError::Io, "sensor_power: " + st.message());
+    if (auto st = d.sensor_power->set(true); !st) {
+      for (size_t i = 0; i < d.lvdt_count; ++i)
+        each(i, LvdtResult(fail(hal::lvdt::SensorError::Io, "sensor_power: " + st.message())));
+      return;
+    }
     d.step_clock->sleep_for(warmup);
   }
-  auto r = d.lvdt->read();
+  for (size_t i = 0; i < d.lvdt_count; ++i) each(i, d.lvdt[i].sensor->read());
   if (d.sensor_power) (void)d.sensor_power->set(false);  // a failure shows at power down
-  return r;
 }
 
 }  // namespace
@@ -477,21 +483,23 @@ EpochCycle::Step EpochCycle::load_bundle(std::string_view dir) {
 }
 
 EpochCycle::Step EpochCycle::read_sensor() {
-  lvdt_mm_.reset();
-  if (!dev_.lvdt) return {};
-  auto r = read_powered(dev_, std::chrono::milliseconds(config_.lvdt.warmup_ms));
+  for (auto& v : lvdt_mm_) v.reset();
+  if (dev_.lvdt_count == 0) return {};
   using hal::lvdt::SensorError;
-  if (r) {
-    lvdt_mm_ = r->mm;
-    lvdt_state_ = "ok";
-  } else {
-    lvdt_state_ = r.code() == SensorError::NoProbe ? "no probe" : r.code() == SensorError::OverRange ? "out of range" : "error";
-    record_event("warn", "lvdt: " + dev_.lvdt_id + " " + lvdt_state_ + ": " + r.message());
-  }
-  // The appliance's own reading replaces the bundle's: never a number without a valid state.
-  for (auto& s : meta_.sensors)
-    if (s.id == dev_.lvdt_id) s.reading_mm = lvdt_mm_;
-  last_.record.lvdt_mm = lvdt_mm_;
+  read_powered(dev_, std::chrono::milliseconds(config_.lvdt.warmup_ms), [&](size_t i, const LvdtResult& r) {
+    if (r) {
+      lvdt_mm_[i] = r->mm;
+      return;
+    }
+    // A channel's fault leaves its value empty with a named warning; the epoch stays ok.
+    const char* state = r.code() == SensorError::NoProbe ? "no probe" : r.code() == SensorError::OverRange ? "out of range" : "error";
+    record_event("warn", "lvdt: " + dev_.lvdt[i].id + " " + state + ": " + r.message());
+  });
+  // The appliance's own readings replace the bundle's: never a number without a valid state.
+  for (size_t i = 0; i < dev_.lvdt_count; ++i)
+    for (auto& s : meta_.sensors)
+      if (s.id == dev_.lvdt[i].id) s.reading_mm = lvdt_mm_[i];
+  last_.record.lvdt_mm = lvdt_mm_[0];  // the epochs table keeps the first channel; all go to the uplink
   return {};
 }
 
@@ -627,7 +635,9 @@ EpochCycle::Step EpochCycle::queue() {
   s.station_check = r.status == "flagged" ? StationCheck::Failed : r.status == "failed" ? StationCheck::NotRun : StationCheck::Ok;
   s.station_residual_um = std::isfinite(station_residual_mm_) ? um(station_residual_mm_) : INT32_MAX;
   s.lvdt_count = 0;
-  if (r.lvdt_mm) s.lvdt[s.lvdt_count++] = {dev_.lvdt_id, um(*r.lvdt_mm)};
+  static_assert(hal::lvdt::kMaxChannels <= core::wire::kMaxLvdt);
+  for (size_t i = 0; i < dev_.lvdt_count; ++i)
+    if (lvdt_mm_[i]) s.lvdt[s.lvdt_count++] = {dev_.lvdt[i].id, um(*lvdt_mm_[i])};
   s.dh = {};
   wire_points_.clear();
   if (processed_) {
@@ -718,20 +728,27 @@ core::Result<console::EpochOutcome, ControlError> EpochCycle::run_epoch() {
 }
 
 core::Result<std::vector<console::LvdtValue>, ControlError> EpochCycle::read_lvdt() {
-  if (!dev_.lvdt) return fail(ControlError::Unavailable, "no LVDT configured");
+  if (dev_.lvdt_count == 0) return fail(ControlError::Unavailable, "no LVDT configured");
   if (state_ != CycleState::Sleeping) return fail(ControlError::Busy, std::string("epoch cycle is in step ") + to_string(state_));
-  std::vector<console::LvdtValue> out(1);
-  out[0].id = dev_.lvdt_id;
-  auto r = read_powered(dev_, std::chrono::milliseconds(config_.lvdt.warmup_ms));
+  std::vector<console::LvdtValue> out(dev_.lvdt_count);
   using hal::lvdt::SensorError;
-  if (r) {
-    out[0].mm = r->mm;
-    out[0].state = "ok";
-  } else if (r.code() == SensorError::NoProbe || r.code() == SensorError::OverRange) {
-    out[0].state = r.code() == SensorError::NoProbe ? "no probe" : "out of range";
-  } else {
-    return fail(r.code() == SensorError::Timeout ? ControlError::Timeout : ControlError::Device, r.message());
-  }
+  size_t failed = 0;
+  std::optional<core::Error<ControlError>> first_error;
+  read_powered(dev_, std::chrono::milliseconds(config_.lvdt.warmup_ms), [&](size_t i, const LvdtResult& r) {
+    out[i].id = dev_.lvdt[i].id;
+    if (r) {
+      out[i].mm = r->mm;
+      out[i].state = "ok";
+    } else if (r.code() == SensorError::NoProbe || r.code() == SensorError::OverRange) {
+      out[i].state = r.code() == SensorError::NoProbe ? "no probe" : "out of range";
+    } else {
+      out[i].state = (r.code() == SensorError::Timeout ? "timeout: " : "error: ") + r.message();
+      ++failed;
+      if (!first_error)
+        first_error = fail(r.code() == SensorError::Timeout ? ControlError::Timeout : ControlError::Device, r.message());
+    }
+  });
+  if (failed == out.size()) return *first_error;  // nothing answered: the line or the port
   return out;
 }
 
@@ -773,7 +790,14 @@ std::vector<console::SelfTestItem> EpochCycle::self_test() {
   auto ping = ping_instrument();
   items.push_back({"instrument", bool(ping), ping ? fmt("%.1f ms round trip", ping->round_trip_ms) : ping.message()});
   auto lvdt = read_lvdt();
-  items.push_back({"lvdt", lvdt && (*lvdt)[0].state == "ok", lvdt ? (*lvdt)[0].state : lvdt.message()});
+  bool all_ok = bool(lvdt);
+  std::string states;
+  if (lvdt)
+    for (const auto& v : *lvdt) {
+      all_ok = all_ok && v.state == "ok";
+      states += (states.empty() ? "" : ", ") + (lvdt->size() > 1 ? v.id + " " : std::string()) + v.state;
+    }
+  items.push_back({"lvdt", all_ok, lvdt ? states : lvdt.message()});
   return items;
 }
 

@@ -187,8 +187,7 @@ class EpochCycle final : public console::ApplianceControl {
   core::io::PointCloud cloud_;
   core::PathBuffer bundle_;  // the bundle taken this epoch (in the import store)
   ImageDownload download_;   // the image fetched from the instrument (GeoCOM FTR), if it keeps it
-  std::optional<double> lvdt_mm_;
-  std::string lvdt_state_;
+  std::array<std::optional<double>, hal::lvdt::kMaxChannels> lvdt_mm_{};  // per channel of dev_.lvdt
   core::pipeline::EpochResult result_;
   bool processed_ = false;
   std::vector<storage::ResultRow> rows_;

@@ -2,11 +2,15 @@
 // DisplacementSensor: a contact displacement sensor (LVDT) read on demand. A reading is a
 // number only when the sensor is fine: no probe and over-range are errors (states), never
 // values. Messages name the device path.
+#include <cstddef>
 #include <string>
 
 #include "core/common/result.hpp"
 
 namespace hal::lvdt {
+
+// Channels (sensors) one appliance reads per epoch: a fixed capacity, reserved at start-up.
+inline constexpr size_t kMaxChannels = 8;
 
 enum class SensorError {
   Timeout,          // no (complete) answer

@@ -1,6 +1,8 @@
 #include "hal/lvdt/modbus_lvdt.hpp"
 
+#include <array>
 #include <cmath>
+#include <span>
 
 #include "core/common/strings.hpp"
 #include "hal/lvdt/sensor_errors.hpp"
@@ -17,7 +19,8 @@ ModbusLvdt::ModbusLvdt(serial::SerialPort& port, clock::Clock& clock, ModbusLvdt
     : port_(port), clock_(clock), config_(config) {}
 
 core::Result<Displacement, SensorError> ModbusLvdt::read() {
-  const uint16_t count = config_.status_register ? 3 : 2;
+  const uint16_t width = register_count(config_.type);
+  const uint16_t count = width + (config_.status_register ? 1 : 0);
   const auto request = modbus_read_request(config_.slave, config_.function, config_.address, count);
   const char* dev = port_.path().c_str();
   core::Error<SensorError> last{SensorError::Timeout, {}};
@@ -33,11 +36,13 @@ core::Result<Displacement, SensorError> ModbusLvdt::read() {
       return fail(parser_.error().code == ProtocolError::Exception ? SensorError::DeviceException : SensorError::Protocol,
                   strprintf("%s: %s", dev, parser_.error().message.c_str()));
     if (config_.status_register) {
-      const uint16_t flags = parser_.register_at(2);
+      const uint16_t flags = parser_.register_at(width);
       if (flags & 1u) return fail(SensorError::NoProbe, strprintf("%s: LVDT slave %u: no probe", dev, config_.slave));
       if (flags & 2u) return fail(SensorError::OverRange, strprintf("%s: LVDT slave %u: over range", dev, config_.slave));
     }
-    const double mm = modbus_float(parser_.register_at(0), parser_.register_at(1), config_.order) * config_.scale;
+    const std::array<uint16_t, 2> regs{parser_.register_at(0), width > 1 ? parser_.register_at(1) : uint16_t(0)};
+    const double mm = decode_value(config_.type, config_.order, std::span(regs.data(), width)) * config_.scale +
+                      config_.offset;
     if (!std::isfinite(mm) || std::fabs(mm) > config_.range_mm)
       return fail(SensorError::OverRange, strprintf("%s: LVDT slave %u: reading outside +-%g mm", dev, config_.slave,
                                                     config_.range_mm));

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "hal/lvdt/codec/modbus_rtu.hpp"
+#include "hal/lvdt/codec/register_value.hpp"
 #include "hal/clock/clock.hpp"
 #include "hal/lvdt/displacement_sensor.hpp"
 #include "hal/serial/serial_port.hpp"
@@ -18,12 +19,14 @@ struct ModbusLvdtConfig {
   uint8_t slave = 1;
   uint8_t function = kModbusReadHolding;  // or kModbusReadInput
   uint16_t address = 0;
-  WordOrder order = WordOrder::HighFirst;
-  double scale = 1.0;  // mm per unit of the float
+  WordOrder order = WordOrder::HighFirst;  // int32 and float32 only
+  double scale = 1.0;  // mm per unit of the value
   bool status_register = true;
   double range_mm = 1e9;
   std::chrono::milliseconds timeout{500};
   int retries = 1;
+  DataType type = DataType::Float32;
+  double offset = 0;  // mm added after scaling
 };
 
 class ModbusLvdt final : public DisplacementSensor {

@@ -1,6 +1,7 @@
 #include "hal/simdev/sim_serial_device.hpp"
 
 #include <poll.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -39,6 +40,14 @@ core::Status<DeviceError> SimSerialDevice::power_on() {
   std::lock_guard lock(mu_);
   pty_ = std::move(p.value());
   return {};
+}
+
+bool SimSerialDevice::line_cflag(unsigned& cflag) const {
+  std::lock_guard lock(mu_);
+  termios t{};
+  if (!pty_.valid() || ::tcgetattr(pty_.master_fd(), &t) != 0) return false;
+  cflag = t.c_cflag;
+  return true;
 }
 
 std::string SimSerialDevice::slave_path() const {

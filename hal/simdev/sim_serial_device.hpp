@@ -38,6 +38,8 @@ class SimSerialDevice {
   virtual void on_byte(uint8_t b) = 0;  // device thread
   void send(std::span<const uint8_t> bytes);
   void send(std::string_view text);
+  // The line's termios c_cflag as the pty shows it (the driver's settings); false when off.
+  bool line_cflag(unsigned& cflag) const;
 
  private:
   void run();

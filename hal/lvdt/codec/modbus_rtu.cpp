@@ -81,7 +81,7 @@ FeedState ModbusRequestParser::feed(uint8_t byte) {
     error_ = fail(ProtocolError::BadCrc, strprintf("Modbus request CRC %02X%02X, computed %04X", buf_[7], buf_[6], crc));
     return FeedState::Error;
   }
-  if (buf_[0] != slave_) return FeedState::NeedMore;  // addressed to another slave
+  if (slave_ != kAnySlave && buf_[0] != slave_) return FeedState::NeedMore;  // addressed to another slave
   if (buf_[1] != kModbusReadHolding && buf_[1] != kModbusReadInput) {
     error_ = fail(ProtocolError::WrongFunction, strprintf("Modbus function 0x%02X not supported", buf_[1]));
     return FeedState::Error;

@@ -48,14 +48,18 @@ class ModbusFrame {
 };
 
 // Parses a master's read request (device side), one byte at a time; the frame length is
-// fixed (8 bytes). Frames for other slaves are consumed and ignored (NeedMore);
+// fixed (8 bytes). Frames for other slaves are consumed and ignored (NeedMore) — with
+// kAnySlave every slave's frame is Complete and slave() says whose it is (a simulated bus
+// of several slaves);
 // unsupported functions are Error(WrongFunction) with function() set so the device can
 // answer with an exception; bad CRC is Error(BadCrc).
 class ModbusRequestParser {
  public:
+  static constexpr uint8_t kAnySlave = 0;  // 0 is Modbus' broadcast address: never read from
   explicit ModbusRequestParser(uint8_t slave) : slave_(slave) {}
   FeedState feed(uint8_t byte);
   void reset() { len_ = 0; }
+  uint8_t slave() const { return buf_[0]; }
   uint8_t function() const { return buf_[1]; }
   uint16_t address() const { return static_cast<uint16_t>(buf_[2] << 8 | buf_[3]); }
   uint16_t count() const { return static_cast<uint16_t>(buf_[4] << 8 | buf_[5]); }

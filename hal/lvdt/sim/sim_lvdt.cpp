@@ -1,6 +1,9 @@
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 
+#include <termios.h>
+
 #include <algorithm>
+#include <cassert>
 #include <array>
 #include <string_view>
 #include <thread>
@@ -31,15 +34,35 @@ bool SimLvdtState::silent() const {
   return silent_;
 }
 
-SimModbusLvdt::SimModbusLvdt(std::string link_path, SimLvdtConfig config)
-    : SimSerialDevice(std::move(link_path)), config_(config), parser_(config.slave) {}
+SimLvdtConfig sim_channel_for(const ModbusLvdtConfig& m) {
+  SimLvdtConfig c;
+  c.slave = m.slave;
+  c.address = m.address;
+  c.order = m.order;
+  c.type = m.type;
+  c.scale = m.scale;
+  c.offset = m.offset;
+  c.status_register = m.status_register;
+  return c;
+}
+
+SimModbusLvdt::SimModbusLvdt(std::string link_path, SimLvdtConfig config, SimLineFraming framing)
+    : SimModbusLvdt(std::move(link_path), std::span<const SimLvdtConfig>(&config, 1), framing) {}
+
+SimModbusLvdt::SimModbusLvdt(std::string link_path, std::span<const SimLvdtConfig> channels, SimLineFraming framing)
+    : SimSerialDevice(std::move(link_path)), framing_(framing) {
+  assert(!channels.empty() && channels.size() <= kMaxChannels);
+  count_ = std::min(channels.size(), kMaxChannels);
+  std::copy_n(channels.begin(), count_, channels_.begin());
+}
 
 SimModbusLvdt::~SimModbusLvdt() { stop(); }
 
-void SimModbusLvdt::set_exception(uint8_t code, int count) {
+void SimModbusLvdt::set_exception(uint8_t code, int count, uint8_t slave) {
   std::lock_guard lock(mu_);
   exception_ = code;
   exception_count_ = count;
+  exception_slave_ = slave;
 }
 
 void SimModbusLvdt::set_fault(ModbusFault f, int count, std::chrono::milliseconds late_by) {
@@ -49,21 +72,51 @@ void SimModbusLvdt::set_fault(ModbusFault f, int count, std::chrono::millisecond
   late_by_ = late_by;
 }
 
+bool SimModbusLvdt::framing_matches() const {
+  unsigned cflag = 0;
+  if (!line_cflag(cflag)) return true;  // powered off meanwhile: nothing to compare
+  const bool odd = cflag & PARODD, two = cflag & CSTOPB;
+  return odd == (framing_.parity == serial::Parity::Odd) && two == (framing_.stop_bits == 2);
+}
+
+std::optional<uint16_t> SimModbusLvdt::word(uint8_t slave, uint32_t r, size_t* channel) const {
+  for (size_t i = 0; i < count_; ++i) {
+    const SimLvdtConfig& c = channels_[i];
+    const uint32_t width = register_count(c.type);
+    if (c.slave != slave || r < c.address || r >= c.address + width + (c.status_register ? 1 : 0)) continue;
+    *channel = i;
+    const LvdtReading rd = states_[i].get();
+    if (r == c.address + width)  // the status register
+      return uint16_t((rd.status == LvdtStatus::NoProbe ? 1u : 0u) | (rd.status == LvdtStatus::OverRange ? 2u : 0u));
+    const double value = rd.status == LvdtStatus::Ok ? (rd.value_mm - c.offset) / c.scale : 0.0;
+    return encode_value(c.type, c.order, value)[r - c.address];
+  }
+  return std::nullopt;
+}
+
 void SimModbusLvdt::on_byte(uint8_t b) {
   const FeedState st = parser_.feed(b);
-  if (st == FeedState::NeedMore || state_.silent()) return;
+  if (st == FeedState::NeedMore) return;
+  const uint8_t slave = parser_.slave();
+  bool known = false;
+  for (size_t i = 0; i < count_; ++i) known = known || channels_[i].slave == slave;
+  if (!known) return;  // another slave on the bus (or a bad CRC: a real slave stays silent)
+  if (!framing_matches()) {
+    ++framing_errors_;
+    return;
+  }
   if (st == FeedState::Error) {
     if (parser_.error().code == ProtocolError::WrongFunction)
-      send(ModbusFrame::exception(config_.slave, parser_.function(), 0x01).bytes());  // illegal function
-    return;  // bad CRC: a real slave stays silent
+      send(ModbusFrame::exception(slave, parser_.function(), 0x01).bytes());  // illegal function
+    return;
   }
   ModbusFault fault = ModbusFault::None;
   std::chrono::milliseconds late_by{0};
   {
     std::lock_guard lock(mu_);
-    if (exception_count_ > 0) {
+    if (exception_count_ > 0 && (exception_slave_ == 0 || exception_slave_ == slave)) {
       --exception_count_;
-      send(ModbusFrame::exception(config_.slave, parser_.function(), exception_).bytes());
+      send(ModbusFrame::exception(slave, parser_.function(), exception_).bytes());
       return;
     }
     if (fault_count_ > 0) {
@@ -72,22 +125,27 @@ void SimModbusLvdt::on_byte(uint8_t b) {
       late_by = late_by_;
     }
   }
-  if (fault == ModbusFault::Late) std::this_thread::sleep_for(late_by);
-  const uint8_t slave = fault == ModbusFault::WrongSlave ? uint8_t(config_.slave + 1) : config_.slave;
-  const uint8_t function = fault != ModbusFault::WrongFunction ? parser_.function()
-                           : parser_.function() == kModbusReadHolding ? kModbusReadInput : kModbusReadHolding;
-  const LvdtReading r = state_.get();
-  const float value = r.status == LvdtStatus::Ok ? static_cast<float>(r.value_mm) : 0.0f;
-  const auto f = modbus_float_registers(value, config_.order);
-  const uint16_t flags = (r.status == LvdtStatus::NoProbe ? 1u : 0u) | (r.status == LvdtStatus::OverRange ? 2u : 0u);
-  const std::array<uint16_t, 3> map{f[0], f[1], flags};
+  std::array<uint16_t, kModbusMaxRegisters> regs{};
   const uint32_t first = parser_.address(), count = parser_.count();
-  if (count == 0 || first < config_.address || first + count > config_.address + map.size()) {
-    send(ModbusFrame::exception(config_.slave, parser_.function(), 0x02).bytes());  // illegal address
+  if (count == 0 || count > kModbusMaxRegisters) {
+    send(ModbusFrame::exception(slave, parser_.function(), 0x03).bytes());  // illegal data value
     return;
   }
-  const auto reply = ModbusFrame::read_response(slave, function,
-                                                std::span<const uint16_t>(map.data() + (first - config_.address), count));
+  for (uint32_t i = 0; i < count; ++i) {
+    size_t channel = 0;
+    const auto w = word(slave, first + i, &channel);
+    if (!w) {
+      send(ModbusFrame::exception(slave, parser_.function(), 0x02).bytes());  // illegal address
+      return;
+    }
+    if (states_[channel].silent()) return;
+    regs[i] = *w;
+  }
+  if (fault == ModbusFault::Late) std::this_thread::sleep_for(late_by);
+  const uint8_t from = fault == ModbusFault::WrongSlave ? uint8_t(slave + 1) : slave;
+  const uint8_t function = fault != ModbusFault::WrongFunction ? parser_.function()
+                           : parser_.function() == kModbusReadHolding ? kModbusReadInput : kModbusReadHolding;
+  const auto reply = ModbusFrame::read_response(from, function, std::span<const uint16_t>(regs.data(), count));
   if (fault != ModbusFault::Corrupted) {
     send(reply.bytes());
     return;

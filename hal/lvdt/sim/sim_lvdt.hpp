@@ -1,46 +1,73 @@
 #pragma once
 // Simulated LVDT signal conditioners behind real ptys.
 //
-// SimModbusLvdt: a Modbus RTU slave (functions 0x03 and 0x04 read the same map):
-//   register A, A+1 : the reading in mm as float32 (word order configurable)
-//   register A+2    : status flags, bit 0 = no probe, bit 1 = over-range
-//                     (the float is 0 when a flag is set)
-// Reads outside A..A+2 get exception 0x02 (illegal data address); set_exception() makes
-// the next replies an exception with the given code, set_fault() the next replies one of
-// the line faults of ModbusFault.
+// SimModbusLvdt: Modbus RTU slaves on one line (an RS-485 bus), up to kMaxChannels
+// channels, each at its own slave address and register A (functions 0x03 and 0x04 read
+// the same map):
+//   register A (, A+1) : the reading as the channel's data type, value = (mm - offset) / scale
+//                        (int16/uint16 one register; int32/float32 two, in the word order)
+//   the next register  : if status_register, flags: bit 0 = no probe, bit 1 = over-range
+//                        (the value is 0 when a flag is set)
+// A read must lie within one slave's channel registers, else exception 0x02 (illegal data
+// address); reads for slaves without a channel get no reply. set_exception() makes the next
+// replies (of one slave, or of all) an exception with the given code, set_fault() the next
+// replies one of the line faults of ModbusFault; a silent channel's registers get no reply.
+// The line's framing (parity, stop bits) is checked on every request as far as a Linux pty
+// shows it: a pty keeps PARODD and CSTOPB but clears PARENB (drivers/tty/pty.c), so 8O1 and
+// 8N2 are told apart from 8N1/8E1, 8E1 not from 8N1. A mismatch is silence, as on a real
+// line where every character would be a framing or parity error (framing_errors() counts).
 //
 // SimAsciiLvdt: the ASCII line protocol of hal/lvdt/codec/lvdt_line.hpp ("?\r\n" ->
 // "LVDT<n> +03.8412 mm\r\n" / "ERR NOPROBE\r\n" / "ERR OVERRANGE\r\n").
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
+#include <span>
 
 #include "hal/lvdt/codec/lvdt_line.hpp"
 #include "hal/lvdt/codec/modbus_rtu.hpp"
+#include "hal/lvdt/codec/register_value.hpp"
+#include "hal/lvdt/displacement_sensor.hpp"
+#include "hal/lvdt/modbus_lvdt.hpp"
+#include "hal/serial/serial_port.hpp"
 #include "hal/simdev/sim_serial_device.hpp"
 
 namespace hal::lvdt {
 
 using simdev::SimSerialDevice;
 
-struct SimLvdtConfig {
-  int channel = 1;
+struct SimLvdtConfig {  // one channel
+  int channel = 1;                   // ASCII only: <n> of "LVDT<n>"
   uint8_t slave = 1;                 // Modbus only
   uint16_t address = 0;              // Modbus only: register A
-  hal::lvdt::WordOrder order = hal::lvdt::WordOrder::HighFirst;  // Modbus only
+  WordOrder order = WordOrder::HighFirst;  // Modbus only
+  DataType type = DataType::Float32;       // Modbus only
+  double scale = 1.0, offset = 0;          // Modbus only: value = (mm - offset) / scale
+  bool status_register = true;             // Modbus only
 };
 
-// The reading both simulated conditioners report; thread-safe.
+// The simulated channel a driver configured with m reads.
+SimLvdtConfig sim_channel_for(const ModbusLvdtConfig& m);
+
+// The framing the simulated line expects (hal/serial/serial_framing.hpp names them).
+struct SimLineFraming {
+  serial::Parity parity = serial::Parity::None;
+  int stop_bits = 1;
+};
+
+// The reading a simulated channel reports; thread-safe.
 class SimLvdtState {
  public:
   void set(double mm, LvdtStatus status = LvdtStatus::Ok);
-  hal::lvdt::LvdtReading get() const;
+  LvdtReading get() const;
   void set_silent(bool silent);
   bool silent() const;
 
  private:
   mutable std::mutex mu_;
-  hal::lvdt::LvdtReading reading_;
+  LvdtReading reading_;
   bool silent_ = false;
 };
 
@@ -51,25 +78,37 @@ enum class ModbusFault { None, Corrupted, Late, WrongSlave, WrongFunction };
 
 class SimModbusLvdt final : public SimSerialDevice {
  public:
-  SimModbusLvdt(std::string link_path, SimLvdtConfig config);
+  SimModbusLvdt(std::string link_path, SimLvdtConfig config, SimLineFraming framing = {});
+  // channels.size() in 1 .. kMaxChannels.
+  SimModbusLvdt(std::string link_path, std::span<const SimLvdtConfig> channels, SimLineFraming framing = {});
   ~SimModbusLvdt() override;
-  SimLvdtState& state() { return state_; }
-  void set_exception(uint8_t code, int count = 1);
+  SimLvdtState& state(size_t channel = 0) { return states_[channel]; }
+  size_t channel_count() const { return count_; }
+  // slave 0: every slave's next replies.
+  void set_exception(uint8_t code, int count = 1, uint8_t slave = 0);
   void set_fault(ModbusFault f, int count = 1, std::chrono::milliseconds late_by = std::chrono::milliseconds(0));
+  int framing_errors() const { return framing_errors_; }
 
  protected:
   void on_byte(uint8_t b) override;
 
  private:
-  SimLvdtConfig config_;
-  SimLvdtState state_;
-  hal::lvdt::ModbusRequestParser parser_;
+  bool framing_matches() const;
+  // The word at register r of slave, or nullopt; *channel = the channel it belongs to.
+  std::optional<uint16_t> word(uint8_t slave, uint32_t r, size_t* channel) const;
+
+  std::array<SimLvdtConfig, kMaxChannels> channels_{};
+  size_t count_ = 0;
+  SimLineFraming framing_;
+  std::array<SimLvdtState, kMaxChannels> states_;
+  ModbusRequestParser parser_{ModbusRequestParser::kAnySlave};
   std::mutex mu_;
-  uint8_t exception_ = 0;
+  uint8_t exception_ = 0, exception_slave_ = 0;
   int exception_count_ = 0;
   ModbusFault fault_ = ModbusFault::None;
   int fault_count_ = 0;
   std::chrono::milliseconds late_by_{0};
+  std::atomic<int> framing_errors_{0};
 };
 
 class SimAsciiLvdt final : public SimSerialDevice {

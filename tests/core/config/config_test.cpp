@@ -227,7 +227,7 @@ TEST(Config, AFieldSetTwiceInOneFileIsAnErrorNamingBothLines) {
   EXPECT_NE(r.message().find("site.conf:46: [alarm] dh_limit_mm is set twice in this file (first at line "),
             std::string::npos)
       << r.message();
-  EXPECT_NE(r.message().find("only [station] point repeats"), std::string::npos) << r.message();
+  EXPECT_NE(r.message().find("only [station] point and [lvdt] channel repeat"), std::string::npos) << r.message();
   // [station] point repeats by design (kGood has two)
   EXPECT_TRUE(build(kGood)) << build(kGood).message();
 }
@@ -257,9 +257,11 @@ TEST(Config, CheckValueAndRender) {
   auto c = build(kGood);
   ASSERT_TRUE(c);
   const auto lines = render_config(*c);
-  EXPECT_EQ(lines.size(), schema().size() + 2);
+  EXPECT_EQ(lines.size(), schema().size() + 3);  // two points, the one LVDT channel
   EXPECT_EQ(lines[0], "appliance.id = bridge-17");
-  EXPECT_EQ(lines.back(), "station.point = CP2 512355.0000 5012340.0000 211.0000");
+  EXPECT_EQ(lines[lines.size() - 2], "station.point = CP2 512355.0000 5012340.0000 211.0000");
+  EXPECT_EQ(lines.back(), "lvdt.channel = LVDT1 address=1 function=3 register=2 type=float32 word_order=lsw_first "
+                          "scale=0.5 offset=0 status_register=yes");
 }
 
 TEST(Config, ShippedBoardFilesAreValid) {
@@ -314,4 +316,84 @@ TEST(Config, CycleTimeoutsAreKeysWithDefaultsAndRanges) {
   auto typo = build(std::string(kGood) + "[cycle]\nscan_s = 10\n");
   ASSERT_FALSE(typo);
   EXPECT_NE(typo.message().find("unknown key [cycle] scan_s"), std::string::npos) << typo.message();
+}
+
+TEST(Config, LvdtFramingAndChannelsWithTheKeysAsDefaults) {
+  auto one = build(kGood);
+  ASSERT_TRUE(one) << one.message();
+  EXPECT_EQ(one->lvdt.framing, "8E1");  // Modbus RTU's default
+  ASSERT_EQ(one->lvdt.channels.size(), 1u);  // no channel lines: LVDT1 of the [lvdt] keys
+  EXPECT_EQ(one->lvdt.channels[0].id, "LVDT1");
+  EXPECT_EQ(one->lvdt.channels[0].reg, 2);
+  EXPECT_EQ(one->lvdt.channels[0].word_order, "lsw_first");
+  EXPECT_EQ(one->lvdt.channels[0].type, "float32");
+
+  std::string text = with(kGood, "scale = 0.5", "scale = 0.5\nframing = 8N2\ntype = int16\n"
+                          "channel = WEST address=1 register=0\n"
+                          "channel = MID address=2 function=4 type=int32 word_order=msw_first scale=0.0001 offset=-5\n"
+                          "channel = EAST address=3 register=10 type=uint16 status_register=no");
+  auto c = build(text);
+  ASSERT_TRUE(c) << c.message();
+  EXPECT_EQ(c->lvdt.framing, "8N2");
+  ASSERT_EQ(c->lvdt.channels.size(), 3u);
+  const auto& w = c->lvdt.channels[0];
+  EXPECT_EQ(w.id, "WEST");
+  EXPECT_EQ(w.type, "int16");  // the [lvdt] type
+  EXPECT_EQ(w.scale, 0.5);
+  EXPECT_EQ(w.word_order, "lsw_first");
+  const auto& m = c->lvdt.channels[1];
+  EXPECT_EQ(m.address, 2);
+  EXPECT_EQ(m.function, 4);
+  EXPECT_EQ(m.reg, 2);
+  EXPECT_EQ(m.type, "int32");
+  EXPECT_EQ(m.word_order, "msw_first");
+  EXPECT_EQ(m.scale, 0.0001);
+  EXPECT_EQ(m.offset, -5);
+  EXPECT_EQ(c->lvdt.channels[2].status_register, "no");
+  EXPECT_EQ(c->lvdt.channels[2].type, "uint16");
+}
+
+TEST(Config, LvdtChannelErrorsNameTheLineAndTheKey) {
+  std::string eight;
+  for (int i = 1; i <= 8; ++i) eight += "channel = L" + std::to_string(i) + " address=" + std::to_string(i) + "\n";
+  const std::string base = with(kGood, "scale = 0.5", "scale = 0.5\n" + eight);
+  auto ok = build(base);
+  ASSERT_TRUE(ok) << ok.message();
+  EXPECT_EQ(ok->lvdt.channels.size(), 8u);
+  const size_t lvdt_line = 33;  // "scale = 0.5" in kGood; the channel lines follow it
+  const struct {
+    std::string line;
+    ConfigError code;
+    std::string says;
+  } cases[] = {
+      {"channel = L9 address=9", ConfigError::OutOfRange,
+       "site.conf:" + std::to_string(lvdt_line + 9) + ": [lvdt] channel = 'L9 address=9': more than 8 channels"},
+      {"channel = X type=int8", ConfigError::OutOfRange,
+       "[lvdt] channel = 'X type=int8': [lvdt] type = 'int8': not a known choice (allowed: one of "
+       "int16|uint16|int32|float32)"},
+      {"channel = X address=300", ConfigError::OutOfRange, "[lvdt] address = '300': out of range"},
+      {"channel = X function=6", ConfigError::OutOfRange, "[lvdt] function = '6': out of range"},
+      {"channel = X gain=2", ConfigError::UnknownKey, "[lvdt] channel = 'X gain=2': unknown channel key 'gain'"},
+      {"channel = X scale", ConfigError::UnknownKey, "unknown channel key 'scale'"},
+      {"channel = L1", ConfigError::BadValue, "duplicate channel id L1"},
+      {"channel = ", ConfigError::BadValue, "no channel id"},
+      {"channel = address=2", ConfigError::BadValue, "'address=2' is not a channel id"},
+      {"channel = ABCDEFGHIJKLMNOP", ConfigError::BadValue, "is not a channel id"},
+  };
+  for (const auto& k : cases) {
+    // the bad line replaces the 8th channel, except the 9th-channel case, which adds one
+    const std::string text = k.code == ConfigError::OutOfRange && k.line.find("L9") != std::string::npos
+                                 ? with(base, "channel = L8", "channel = L8 address=8\n" + k.line)
+                                 : with(base, "channel = L8", k.line);
+    auto r = build(text);
+    ASSERT_FALSE(r) << k.line;
+    EXPECT_EQ(r.code(), k.code) << r.message();
+    EXPECT_NE(r.message().find(k.says), std::string::npos) << r.message();
+    EXPECT_NE(r.message().find("site.conf:"), std::string::npos) << r.message();
+  }
+  auto framing = build(with(kGood, "scale = 0.5", "scale = 0.5\nframing = 8E2"));
+  ASSERT_FALSE(framing);
+  EXPECT_NE(framing.message().find("[lvdt] framing = '8E2': not a known choice (allowed: one of 8N1|8E1|8O1|8N2)"),
+            std::string::npos)
+      << framing.message();
 }

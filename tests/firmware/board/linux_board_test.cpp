@@ -112,11 +112,12 @@ TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
   auto st = board.start();
   ASSERT_TRUE(st) << st.message();
   auto dev = board.devices();
-  ASSERT_TRUE(dev.instrument && dev.lvdt && dev.instrument_power && dev.importer);
+  ASSERT_TRUE(dev.instrument && dev.lvdt_count == 1 && dev.lvdt[0].sensor && dev.instrument_power && dev.importer);
   EXPECT_EQ(dev.alarm_out, nullptr);  // "none"
   auto t = dev.instrument->ping();
   ASSERT_TRUE(t) << t.message();
-  auto mm = dev.lvdt->read();
+  EXPECT_EQ(dev.lvdt[0].id, "LVDT1");
+  auto mm = dev.lvdt[0].sensor->read();
   ASSERT_TRUE(mm) << mm.message();
   EXPECT_NEAR(mm->mm, 2.5, 1e-6);
 
@@ -210,10 +211,10 @@ TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
 
     Log log;
     RecordingLine sensor(*dev.sensor_power, "sensor_power", log), led(*dev.status_led, "status_led", log);
-    RecordingLvdt lvdt(*dev.lvdt, log);
+    RecordingLvdt lvdt(*dev.lvdt[0].sensor, log);
     dev.sensor_power = &sensor;
     dev.status_led = &led;
-    dev.lvdt = &lvdt;
+    dev.lvdt[0].sensor = &lvdt;
     export_epoch(dir / "import" / "epoch-0001");
     storage::Storage db;
     ASSERT_TRUE(db.open(data / "rgbdmon.db"));

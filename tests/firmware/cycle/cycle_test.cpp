@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "core/wire/record_codec.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "board/sim/sim_board.hpp"
 #include "hal/geocom/codec/geocom_rpc.hpp"
@@ -200,6 +201,90 @@ TEST(EpochCycle, ResultsAreQueuedInTheOutboxWhileTheLinkIsDown) {
   auto pending = outbox.pending();
   ASSERT_TRUE(pending);
   EXPECT_EQ(*pending, 4) << "reference summary and geometry (rgbdmon/1.1), then summary + points";
+}
+
+// Three LVDTs on one 8N2 bus (three slaves, float32 / int16 on 0x04 / int32 word-swapped):
+// every channel is read each epoch and travels in the uplink summary; one channel's
+// silence or exception is that channel's empty value and a named warning, the epoch ok.
+TEST(EpochCycle, EveryLvdtChannelIsRecordedAndAFaultyChannelIsAWarning) {
+  rgbdmon_test::TempDir tmp;
+  const fs::path data = tmp.file("data");
+  fs::create_directories(data);
+  auto cfg = small_config();
+  cfg.lvdt.framing = "8N2";
+  cfg.lvdt.channels = {cfg.lvdt.key_channel("WEST"), cfg.lvdt.key_channel("MID"), cfg.lvdt.key_channel("EAST")};
+  cfg.lvdt.channels[1].address = 2;
+  cfg.lvdt.channels[1].function = 4;
+  cfg.lvdt.channels[1].type = "int16";
+  cfg.lvdt.channels[1].scale = 0.001;
+  cfg.lvdt.channels[2].address = 3;
+  cfg.lvdt.channels[2].type = "int32";
+  cfg.lvdt.channels[2].word_order = "lsw_first";
+  cfg.lvdt.channels[2].scale = 0.0001;
+  storage::Storage db;
+  ASSERT_TRUE(db.open(data / "rgbdmon.db"));
+  storage::RawRing ring;
+  ASSERT_TRUE(ring.open(data / "raw", 64u << 20, 32));
+  cycle::SimBoardOptions opt;
+  opt.loads_mm = {0, 2, 4};
+  opt.scan_points = 40000;
+  cycle::SimBoard board(cfg, data, opt);
+  ASSERT_TRUE(board.start());
+  NoBroker channel;
+  uplink::Outbox outbox;
+  ASSERT_TRUE(outbox.open(db.handle(), db.file().string()));
+  uplink::MqttSession session(channel, {"test", "broker.invalid", 8883});
+  uplink::Uplink link(outbox, session, {});
+  auto devices = board.devices();
+  ASSERT_EQ(devices.lvdt_count, 3u);
+  devices.uplink = &link;
+  cycle::CycleSettings s;
+  s.reports = false;
+  s.power_settle = std::chrono::milliseconds(10);
+  cycle::EpochCycle cyc(cfg, devices, db, ring, data, s);
+  ASSERT_TRUE(cyc.start());
+  const auto first = cyc.run_epoch_now();
+  ASSERT_EQ(first.record.status, "ok") << first.record.reason;
+  ASSERT_TRUE(first.record.lvdt_mm);  // the epochs table: the first channel
+  auto lv = cyc.read_lvdt();
+  ASSERT_TRUE(lv) << lv.message();
+  ASSERT_EQ(lv->size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ((*lv)[i].id, cfg.lvdt.channels[i].id);
+    EXPECT_EQ((*lv)[i].state, "ok");
+    ASSERT_TRUE((*lv)[i].mm);
+    EXPECT_NEAR(*(*lv)[i].mm, *first.record.lvdt_mm, 0.001) << (*lv)[i].id;  // all on the beam's LVDT
+  }
+
+  board.lvdt_device().state(1).set_silent(true);  // MID's cable cut
+  cyc.sleep_until_next();
+  const auto second = cyc.run_epoch_now();
+  EXPECT_EQ(second.record.status, "ok") << second.record.reason;
+  EXPECT_TRUE(rgbdmon_test::has_event(db, "lvdt: MID error"));
+  board.lvdt_device().state(1).set_silent(false);
+  board.lvdt_device().set_exception(0x04, 2, 3);  // EAST's conditioner refuses (both reads)
+  cyc.sleep_until_next();
+  const auto third = cyc.run_epoch_now();
+  EXPECT_EQ(third.record.status, "ok") << third.record.reason;
+  EXPECT_TRUE(rgbdmon_test::has_event(db, "lvdt: EAST error"));
+  EXPECT_TRUE(rgbdmon_test::has_event(db, "exception 4 from slave 3"));
+
+  // The summaries in the outbox: 3, then WEST + EAST, then WEST + MID.
+  std::vector<std::vector<std::string>> ids;
+  uplink::OutboxRecord rec;
+  for (;;) {
+    auto due = outbox.next_due(INT64_MAX, rec);
+    ASSERT_TRUE(due);
+    if (!*due) break;
+    core::wire::EpochSummary sum;
+    if (core::wire::decode_summary(rec.payload, sum)) {
+      ids.emplace_back();
+      for (size_t i = 0; i < sum.lvdt_count; ++i) ids.back().push_back(sum.lvdt[i].id);
+    }
+    ASSERT_TRUE(outbox.remove(rec.id));
+  }
+  const std::vector<std::vector<std::string>> want = {{"WEST", "MID", "EAST"}, {"WEST", "EAST"}, {"WEST", "MID"}};
+  EXPECT_EQ(ids, want);
 }
 
 }  // namespace

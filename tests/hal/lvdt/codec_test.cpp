@@ -8,6 +8,7 @@
 
 #include "hal/lvdt/codec/lvdt_line.hpp"
 #include "hal/lvdt/codec/modbus_rtu.hpp"
+#include "hal/lvdt/codec/register_value.hpp"
 
 using namespace hal::lvdt;
 
@@ -133,4 +134,54 @@ TEST(LvdtLine, FormatRoundTrip) {
   LvdtLineParser p;
   ASSERT_EQ(feed_all(p, std::string_view(buf, n)), FeedState::Complete);
   EXPECT_DOUBLE_EQ(p.reading().value_mm, -0.25);
+}
+
+TEST(ModbusRtu, RequestParserForEverySlaveOfABus) {
+  ModbusRequestParser p(ModbusRequestParser::kAnySlave);
+  FeedState s = FeedState::NeedMore;
+  for (uint8_t b : modbus_read_request(9, kModbusReadHolding, 0x20, 1)) s = p.feed(b);
+  ASSERT_EQ(s, FeedState::Complete);
+  EXPECT_EQ(p.slave(), 9);
+  for (uint8_t b : modbus_read_request(247, kModbusReadInput, 0, 2)) s = p.feed(b);
+  ASSERT_EQ(s, FeedState::Complete);
+  EXPECT_EQ(p.slave(), 247);
+  EXPECT_EQ(p.function(), kModbusReadInput);
+}
+
+TEST(RegisterValue, EveryTypeDecodesItsLayout) {
+  EXPECT_EQ(register_count(DataType::Int16), 1);
+  EXPECT_EQ(register_count(DataType::Uint16), 1);
+  EXPECT_EQ(register_count(DataType::Int32), 2);
+  EXPECT_EQ(register_count(DataType::Float32), 2);
+  const uint16_t neg[] = {0xFB2E};  // -1234
+  EXPECT_EQ(decode_value(DataType::Int16, WordOrder::HighFirst, neg), -1234);
+  EXPECT_EQ(decode_value(DataType::Uint16, WordOrder::HighFirst, neg), 64302);
+  const uint16_t i32_hi[] = {0xFFFE, 0x1DC0};  // -123456 = 0xFFFE1DC0, high word first
+  const uint16_t i32_lo[] = {0x1DC0, 0xFFFE};
+  EXPECT_EQ(decode_value(DataType::Int32, WordOrder::HighFirst, i32_hi), -123456);
+  EXPECT_EQ(decode_value(DataType::Int32, WordOrder::LowFirst, i32_lo), -123456);
+  const uint16_t f_lo[] = {0x0000, 0xC148};  // -12.5f word-swapped
+  EXPECT_EQ(decode_value(DataType::Float32, WordOrder::LowFirst, f_lo), -12.5);
+  for (DataType t : {DataType::Int16, DataType::Uint16, DataType::Int32, DataType::Float32})
+    for (WordOrder o : {WordOrder::HighFirst, WordOrder::LowFirst}) {
+      const auto regs = encode_value(t, o, 1234.0);
+      EXPECT_EQ(decode_value(t, o, std::span(regs.data(), register_count(t))), 1234.0) << data_type_name(t);
+      EXPECT_EQ(data_type_from_name(data_type_name(t)), t);
+    }
+  EXPECT_FALSE(data_type_from_name("int8"));
+  EXPECT_FALSE(data_type_from_name("FLOAT32"));
+}
+
+TEST(RegisterValue, IntegersRoundAndSaturate) {
+  const auto enc = [](DataType t, double v) {
+    const auto r = encode_value(t, WordOrder::HighFirst, v);
+    return decode_value(t, WordOrder::HighFirst, std::span(r.data(), register_count(t)));
+  };
+  EXPECT_EQ(enc(DataType::Int16, 1e9), 32767);
+  EXPECT_EQ(enc(DataType::Int16, -1e9), -32768);
+  EXPECT_EQ(enc(DataType::Uint16, -5), 0);
+  EXPECT_EQ(enc(DataType::Uint16, 70000), 65535);
+  EXPECT_EQ(enc(DataType::Int32, 2.6), 3);
+  EXPECT_EQ(enc(DataType::Int32, -1e12), -2147483648.0);
+  EXPECT_EQ(enc(DataType::Int16, std::nan("")), 0);
 }

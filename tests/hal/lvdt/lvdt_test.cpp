@@ -17,6 +17,7 @@
 #include "hal/serial/libserialport_port.hpp"
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 #include "tests/hal/common/temp_dir.hpp"
+#include "tests/hal/lvdt/pymodbus_peer.hpp"
 
 using namespace std::chrono_literals;
 using hal::lvdt::LvdtStatus;
@@ -204,26 +205,11 @@ TEST(AsciiLvdt, ReadingsAndStates) {
 }
 
 TEST(ModbusLvdt, AgainstPymodbus) {
-  if (std::system("/usr/bin/python3 -c 'import pymodbus, serial_asyncio' >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "python3-pymodbus / python3-serial-asyncio not installed (scripts/setup installs them)";
+  if (!rgbdmon_test::PymodbusPeer::available()) GTEST_SKIP() << rgbdmon_test::PymodbusPeer::skip_reason();
   Rig rig;
   const std::string link = rig.dir.file("ttyPYMODBUS");
-  const std::string script = std::string(RGBDMON_SOURCE_DIR) + "/tests/hal/lvdt/pymodbus_peer.py";
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::execl("/usr/bin/python3", "python3", script.c_str(), link.c_str(), "7", "3.8412", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  struct Reap {
-    pid_t pid;
-    ~Reap() {
-      ::kill(pid, SIGTERM);
-      ::waitpid(pid, nullptr, 0);
-    }
-  } reap{pid};
-  for (int i = 0; i < 100 && !std::filesystem::exists(link); ++i) std::this_thread::sleep_for(50ms);
-  ASSERT_TRUE(std::filesystem::exists(link)) << "pymodbus peer did not start";
+  rgbdmon_test::PymodbusPeer peer(link, "7", "3.8412");
+  ASSERT_TRUE(peer.started()) << "pymodbus peer did not start";
   rig.open(link);
   auto cfg = modbus_config(WordOrder::HighFirst, 0, hal::lvdt::kModbusReadHolding);
   cfg.timeout = 500ms;
