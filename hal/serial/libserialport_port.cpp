@@ -9,6 +9,7 @@
 #include <cerrno>
 
 #include "core/common/strings.hpp"
+#include "hal/serial/pty_parity.hpp"
 
 namespace hal::serial {
 
@@ -48,21 +49,25 @@ core::Status<DeviceError> LibSerialPort::open() {
   const sp_parity parity = config_.parity == Parity::Odd    ? SP_PARITY_ODD
                            : config_.parity == Parity::Even ? SP_PARITY_EVEN
                                                             : SP_PARITY_NONE;
-  struct Step {
-    int result;
-    const char* what;
+  // One setting after the other, each checked at once: errno belongs to the call that
+  // failed (sp_last_error_code() reads errno). Parity last: every sp_set_* writes back the
+  // whole configuration it reads, and on a pty that reads as no parity (below).
+  const auto failed = [&](int code, const char* what) {
+    auto e = sp_error(code, what);
+    sp_close(p);
+    sp_free_port(p);
+    return e;
   };
-  for (const Step& s : {Step{sp_set_baudrate(p, config_.baud), "set baud rate"},
-                        Step{sp_set_bits(p, config_.data_bits), "set data bits"},
-                        Step{sp_set_parity(p, parity), "set parity"},
-                        Step{sp_set_stopbits(p, config_.stop_bits), "set stop bits"},
-                        Step{sp_set_flowcontrol(p, SP_FLOWCONTROL_NONE), "set flow control"}}) {
-    if (s.result != SP_OK) {
-      auto e = sp_error(s.result, s.what);
-      sp_close(p);
-      sp_free_port(p);
-      return e;
-    }
+  if (r = sp_set_baudrate(p, config_.baud); r != SP_OK) return failed(r, "set baud rate");
+  if (r = sp_set_bits(p, config_.data_bits); r != SP_OK) return failed(r, "set data bits");
+  if (r = sp_set_stopbits(p, config_.stop_bits); r != SP_OK) return failed(r, "set stop bits");
+  if (r = sp_set_flowcontrol(p, SP_FLOWCONTROL_NONE); r != SP_OK) return failed(r, "set flow control");
+  if (r = sp_set_parity(p, parity); r != SP_OK) {
+    // glibc's tcsetattr() says EINVAL when a pty drops PARENB (hal/serial/pty_parity.hpp).
+    int fd = -1;
+    const bool pty = r == SP_ERR_FAIL && sp_last_error_code() == EINVAL && sp_get_port_handle(p, &fd) == SP_OK &&
+                     parity_dropped_by_pty(fd, config_.parity);
+    if (!pty) return failed(r, "set parity");
   }
   port_ = p;
   backoff_ = clock::Duration(0);

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "hal/serial/pty_parity.hpp"
+
 namespace hal::serial {
 
 namespace {
@@ -60,13 +62,18 @@ core::Status<DeviceError> TermiosSerialPort::open() {
   t.c_cflag &= ~tcflag_t(CSIZE | PARENB | PARODD | CSTOPB | CRTSCTS);
   t.c_cflag |= CLOCAL | CREAD;
   t.c_cflag |= config_.data_bits == 5 ? CS5 : config_.data_bits == 6 ? CS6 : config_.data_bits == 7 ? CS7 : CS8;
-  if (config_.parity != Parity::None) t.c_cflag |= PARENB | (config_.parity == Parity::Odd ? PARODD : 0);
+  if (config_.parity != Parity::None) {
+    t.c_cflag |= PARENB | (config_.parity == Parity::Odd ? PARODD : 0);
+    // A character with a parity error reads as 0x00 (no IGNPAR, no PARMRK): the frame's
+    // CRC then fails and the driver above retries, instead of a byte silently missing.
+    t.c_iflag |= INPCK;
+  }
   if (config_.stop_bits == 2) t.c_cflag |= CSTOPB;
   t.c_cc[VMIN] = 0;
   t.c_cc[VTIME] = 0;
   ::cfsetispeed(&t, speed);
   ::cfsetospeed(&t, speed);
-  if (::tcsetattr(fd, TCSANOW, &t) != 0) {
+  if (::tcsetattr(fd, TCSANOW, &t) != 0 && !(errno == EINVAL && parity_dropped_by_pty(fd, config_.parity))) {
     const int err = errno;
     ::close(fd);
     return core::fail(DeviceError::BadConfig, config_.path + ": cannot set raw mode: " + std::strerror(err));

@@ -34,10 +34,12 @@ int ioctl(int fd, unsigned long request, ...) {
   va_start(ap, request);
   void* arg = va_arg(ap, void*);
   va_end(ap);
+  const int saved = errno;
   const long r = ::syscall(SYS_ioctl, fd, request, arg);
   const bool modem = request == TIOCMGET || request == TIOCMSET || request == TIOCMBIS || request == TIOCMBIC;
   if (r < 0 && errno == ENOTTY && modem && ::isatty(fd)) {
     if (request == TIOCMGET) *static_cast<int*>(arg) = 0;  // no lines asserted
+    errno = saved;  // a success leaves errno as it was (else a later error message shows ENOTTY)
     return 0;
   }
   return static_cast<int>(r);

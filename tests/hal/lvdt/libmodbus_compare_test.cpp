@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -72,7 +73,8 @@ TEST_P(LibmodbusFraming, SameRequestsSameSlaveSameAnswers) {
   sc.path = dev.path();
   hal::clock::SteadyClock clock;
   hal::serial::TermiosSerialPort port(sc, clock);
-  ASSERT_TRUE(port.open().ok());
+  const auto opened = port.open();
+  ASSERT_TRUE(opened.ok()) << opened.message();
   ModbusLvdt ours(port, clock, {.slave = 1, .timeout = 150ms, .retries = 0});
   auto r = ours.read();
   ASSERT_TRUE(r.ok()) << r.message();
@@ -162,7 +164,15 @@ TEST(Libmodbus, OurDriverAgainstALibmodbusSlave) {
   ASSERT_EQ(modbus_connect(slave), 0) << modbus_strerror(errno);
   modbus_mapping_t* map = modbus_mapping_new(0, 0, 16, 16);
   ASSERT_NE(map, nullptr);
+  // libmodbus 3.1.6's modbus_set_float_abcd() is not the inverse of its
+  // modbus_get_float_abcd() on a little-endian host: it writes the float's bytes in memory
+  // order, -12.5f (0xC1480000) as 0x48C1 0x0000 (BADC), where get_float_abcd() and every
+  // ABCD device read 0xC148 0x0000. Measured here, then the registers set by hand.
   modbus_set_float_abcd(-12.5f, map->tab_registers);
+  const uint16_t lib_abcd[2] = {map->tab_registers[0], map->tab_registers[1]};
+  map->tab_registers[0] = 0xC148;
+  map->tab_registers[1] = 0x0000;
+  EXPECT_FLOAT_EQ(modbus_get_float_abcd(map->tab_registers), -12.5f);
   map->tab_registers[2] = 0;
   map->tab_input_registers[5] = static_cast<uint16_t>(-321);
   std::atomic<bool> stop{false};
@@ -192,6 +202,10 @@ TEST(Libmodbus, OurDriverAgainstALibmodbusSlave) {
   modbus_mapping_free(map);
   modbus_close(slave);
   modbus_free(slave);
+  if (std::endian::native == std::endian::little) {
+    EXPECT_EQ(lib_abcd[0], 0x48C1);
+    EXPECT_EQ(lib_abcd[1], 0x0000);
+  }
   ASSERT_TRUE(opened.ok()) << opened.message();
   ASSERT_TRUE(h.ok()) << h.message();
   EXPECT_DOUBLE_EQ(h->mm, -12.5);

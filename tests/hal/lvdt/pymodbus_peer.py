@@ -13,16 +13,38 @@ Holding and input registers hold <value> in every data type of hal/lvdt:
   12,13 int32  round(value * 10000), high word first
   14,15 float32, low word first       16,17  int32 round(value * 10000), low word first
 """
+import errno
 import os
 import select
 import struct
 import sys
+import termios
 import threading
 import tty
 
 from pymodbus.datastore import ModbusSequentialDataBlock, ModbusServerContext, ModbusSlaveContext
 from pymodbus.server import StartSerialServer
 from pymodbus.transaction import ModbusRtuFramer
+
+_tcsetattr = termios.tcsetattr
+
+
+def pty_tcsetattr(fd, when, attributes):
+    """termios.tcsetattr as pyserial calls it, on a pty: a pty has no parity bit, its driver
+    clears PARENB and glibc's tcsetattr() then says EINVAL (hal/serial/pty_parity.hpp). Both
+    ends of the pty agree on every byte, so a PARENB dropped with the rest applied (PARODD
+    kept) is accepted, as rgbdmon's serial drivers accept it; anything else is raised."""
+    try:
+        _tcsetattr(fd, when, attributes)
+    except termios.error as e:
+        if e.args[0] != errno.EINVAL or not attributes[2] & termios.PARENB:
+            raise
+        now = termios.tcgetattr(fd)[2]
+        if now & termios.PARENB or (now & termios.PARODD) != (attributes[2] & termios.PARODD):
+            raise
+
+
+termios.tcsetattr = pty_tcsetattr  # pyserial (serial.serialposix) calls termios.tcsetattr
 
 
 def main():
