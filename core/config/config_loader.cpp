@@ -213,6 +213,22 @@ ConfigStatus parse_lvdt_channel(const IniDocument& d, const IniDocument::Entry& 
   return {};
 }
 
+// The entries [section] key of the last document that has any, each parsed into c.
+template <class Parse>
+ConfigStatus parse_list(std::span<const IniDocument* const> docs, const char* section, const char* key, Parse parse,
+                        Config& c) {
+  for (size_t i = docs.size(); i-- > 0;) {
+    bool any = false;
+    for (const auto& e : docs[i]->entries())
+      if (e.section == section && e.key == key) {
+        any = true;
+        if (auto st = parse(*docs[i], e, c); !st) return st;
+      }
+    if (any) break;
+  }
+  return {};
+}
+
 }  // namespace
 
 ConfigResult<Config> build_config(std::span<const IniDocument* const> docs) {
@@ -236,26 +252,10 @@ ConfigResult<Config> build_config(std::span<const IniDocument* const> docs) {
                                                   allowed(f).c_str()));
     }
   }
-  // The control points are a list: the last document that has any gives all of them.
-  for (size_t i = docs.size(); i-- > 0;) {
-    bool any = false;
-    for (const auto& e : docs[i]->entries())
-      if (e.section == kPointSection && e.key == kPointKey) {
-        any = true;
-        if (auto st = parse_point(*docs[i], e, c); !st) return st.error();
-      }
-    if (any) break;
-  }
-  // The LVDT channels likewise; none = one channel LVDT1 of the [lvdt] keys.
-  for (size_t i = docs.size(); i-- > 0;) {
-    bool any = false;
-    for (const auto& e : docs[i]->entries())
-      if (e.section == kLvdtSection && e.key == kLvdtChannelKey) {
-        any = true;
-        if (auto st = parse_lvdt_channel(*docs[i], e, c); !st) return st.error();
-      }
-    if (any) break;
-  }
+  // The control points are a list: the last document that has any gives all of them; the
+  // LVDT channels likewise (none = one channel LVDT1 of the [lvdt] keys).
+  if (auto st = parse_list(docs, kPointSection, kPointKey, parse_point, c); !st) return st.error();
+  if (auto st = parse_list(docs, kLvdtSection, kLvdtChannelKey, parse_lvdt_channel, c); !st) return st.error();
   if (c.lvdt.channels.empty()) c.lvdt.channels.push_back(c.lvdt.key_channel());
   return c;
 }
