@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -181,6 +182,66 @@ class RecordingLvdt final : public hal::lvdt::DisplacementSensor {
   hal::lvdt::DisplacementSensor& inner_;
   Log& log_;
 };
+
+// The product's wiring of several LVDTs: one ModbusLvdt per [lvdt] channel on one
+// LibSerialPort line in the configured framing (8O1: a pty keeps PARODD, so the simulated
+// bus answers only when the board really set it), each channel with its own id, slave,
+// function, type and scale; protocol = ascii with more than one channel is refused naming
+// the key.
+TEST(LinuxBoard, WiresEveryLvdtChannelOnOneLine) {
+  rgbdmon_test::TempDir tmp;
+  const fs::path dir = tmp.file("dev"), data = tmp.file("data");
+  fs::create_directories(dir / "import");
+  fs::create_directories(data);
+  auto cfg = board_config(dir);
+  cfg.lvdt.framing = "8O1";
+  cfg.lvdt.channels = {cfg.lvdt.key_channel("WEST"), cfg.lvdt.key_channel("MID"), cfg.lvdt.key_channel("EAST")};
+  cfg.lvdt.channels[1].address = 2;
+  cfg.lvdt.channels[1].function = 4;
+  cfg.lvdt.channels[1].type = "int16";
+  cfg.lvdt.channels[1].scale = 0.001;
+  cfg.lvdt.channels[2].address = 3;
+  cfg.lvdt.channels[2].type = "uint16";
+  cfg.lvdt.channels[2].scale = 0.01;
+  cfg.lvdt.channels[2].offset = -10;
+  cfg.lvdt.channels[2].status_register = "no";
+  hal::geocom::sim::SimGeoComDevice geocom((dir / "geocom").string(), Devices::scene(cfg));
+  ASSERT_TRUE(geocom.start());
+  std::array<hal::lvdt::SimLvdtConfig, 3> channels{};
+  channels[0] = {.slave = 1};
+  channels[1] = {.slave = 2, .type = hal::lvdt::DataType::Int16, .scale = 0.001};
+  channels[2] = {.slave = 3, .type = hal::lvdt::DataType::Uint16, .scale = 0.01, .offset = -10,
+                 .status_register = false};
+  hal::lvdt::SimModbusLvdt bus((dir / "lvdt").string(), channels,
+                               hal::lvdt::SimLineFraming{hal::serial::Parity::Odd, 1});
+  ASSERT_TRUE(bus.start());
+  const double want[] = {1.25, -3.5, 2.75};
+  for (size_t i = 0; i < 3; ++i) bus.state(i).set(want[i]);
+
+  hal::simdev::SimGpioChip chip({"INSTR_PWR"});
+  {
+    LinuxBoard board(cfg, data, sim_lines(chip));
+    auto st = board.start();
+    ASSERT_TRUE(st) << st.message();
+    auto dev = board.devices();
+    ASSERT_EQ(dev.lvdt_count, 3u);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(dev.lvdt[i].id, cfg.lvdt.channels[i].id);
+      auto r = dev.lvdt[i].sensor->read();
+      ASSERT_TRUE(r) << dev.lvdt[i].id << ": " << r.message();
+      EXPECT_NEAR(r->mm, want[i], 1e-6) << dev.lvdt[i].id;
+    }
+    EXPECT_EQ(bus.framing_errors(), 0);
+  }
+
+  cfg.lvdt.protocol = "ascii";
+  LinuxBoard ascii(cfg, data, sim_lines(chip));
+  auto refused = ascii.start();
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.message().find("[lvdt] channel: protocol = ascii reads one gauge per line, 3 channels"),
+            std::string::npos)
+      << refused.message();
+}
 
 TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
   rgbdmon_test::TempDir tmp;
