@@ -44,7 +44,7 @@ core::Result<console::EpochOutcome, ControlError> CycleControl::run_epoch() {
 }
 
 core::Result<std::vector<console::LvdtValue>, ControlError> CycleControl::read_lvdt() {
-  if (c_.dev.lvdt)  // without one: Unavailable, busy or not
+  if (c_.dev.lvdt_count > 0)  // without one: Unavailable, busy or not
     if (auto st = idle(); !st) return st.error();
   return steps_.lvdt.read_for_console(c_);
 }
@@ -88,7 +88,14 @@ std::vector<console::SelfTestItem> CycleControl::self_test() {
   auto ping = ping_instrument();
   items.push_back({"instrument", bool(ping), ping ? core::strprintf("%.1f ms round trip", ping->round_trip_ms) : ping.message()});
   auto lvdt = read_lvdt();
-  items.push_back({"lvdt", lvdt && (*lvdt)[0].state == "ok", lvdt ? (*lvdt)[0].state : lvdt.message()});
+  bool all_ok = bool(lvdt);
+  std::string states;
+  if (lvdt)
+    for (const auto& v : *lvdt) {
+      all_ok = all_ok && v.state == "ok";
+      states += (states.empty() ? "" : ", ") + (lvdt->size() > 1 ? v.id + " " : std::string()) + v.state;
+    }
+  items.push_back({"lvdt", all_ok, lvdt ? states : lvdt.message()});
   return items;
 }
 

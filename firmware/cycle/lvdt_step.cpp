@@ -6,48 +6,67 @@ using console::ControlError;
 using core::fail;
 using hal::lvdt::SensorError;
 
-core::Result<hal::lvdt::Displacement, SensorError> LvdtStep::read_powered(StepContext& c) {
+namespace {
+
+const char* state_of(SensorError e) {
+  return e == SensorError::NoProbe ? "no probe" : e == SensorError::OverRange ? "out of range" : "error";
+}
+
+}  // namespace
+
+template <class F>
+void LvdtStep::read_powered(StepContext& c, F&& each) {
   const auto& d = c.dev;
   if (d.sensor_power) {
-    if (auto st = d.sensor_power->set(true); !st) return fail(SensorError::Io, "sensor_power: " + st.message());
+    if (auto st = d.sensor_power->set(true); !st) {
+      for (size_t i = 0; i < d.lvdt_count; ++i) each(i, Reading(fail(SensorError::Io, "sensor_power: " + st.message())));
+      return;
+    }
     d.step_clock->sleep_for(std::chrono::milliseconds(c.config.lvdt.warmup_ms));
   }
-  auto r = d.lvdt->read();
+  for (size_t i = 0; i < d.lvdt_count; ++i) each(i, d.lvdt[i].sensor->read());
   if (d.sensor_power) (void)d.sensor_power->set(false);  // a failure shows at power down
-  return r;
 }
 
 StepStatus LvdtStep::run(StepContext& c) {
-  mm_.reset();
-  if (!c.dev.lvdt) return {};
-  auto r = read_powered(c);
-  if (r) {
-    mm_ = r->mm;
-    state_ = "ok";
-  } else {
-    state_ = r.code() == SensorError::NoProbe ? "no probe" : r.code() == SensorError::OverRange ? "out of range" : "error";
-    c.event(storage::EventLevel::Warn, "lvdt: " + c.dev.lvdt_id + " " + state_ + ": " + r.message());
-  }
-  // The appliance's own reading replaces the bundle's: never a number without a valid state.
-  for (auto& s : c.meta.sensors)
-    if (s.id == c.dev.lvdt_id) s.reading_mm = mm_;
-  c.last.record.lvdt_mm = mm_;
+  for (auto& v : c.lvdt_mm) v.reset();
+  if (c.dev.lvdt_count == 0) return {};
+  read_powered(c, [&](size_t i, const Reading& r) {
+    if (r) {
+      c.lvdt_mm[i] = r->mm;
+      return;
+    }
+    // A channel's fault leaves its value empty with a named warning; the epoch stays ok.
+    c.event(storage::EventLevel::Warn, "lvdt: " + c.dev.lvdt[i].id + " " + state_of(r.code()) + ": " + r.message());
+  });
+  // The appliance's own readings replace the bundle's: never a number without a valid state.
+  for (size_t i = 0; i < c.dev.lvdt_count; ++i)
+    for (auto& s : c.meta.sensors)
+      if (s.id == c.dev.lvdt[i].id) s.reading_mm = c.lvdt_mm[i];
+  c.last.record.lvdt_mm = c.lvdt_mm[0];  // the epochs table keeps the first channel; all go to the uplink
   return {};
 }
 
 core::Result<std::vector<console::LvdtValue>, ControlError> LvdtStep::read_for_console(StepContext& c) {
-  if (!c.dev.lvdt) return fail(ControlError::Unavailable, "no LVDT configured");
-  std::vector<console::LvdtValue> out(1);
-  out[0].id = c.dev.lvdt_id;
-  auto r = read_powered(c);
-  if (r) {
-    out[0].mm = r->mm;
-    out[0].state = "ok";
-  } else if (r.code() == SensorError::NoProbe || r.code() == SensorError::OverRange) {
-    out[0].state = r.code() == SensorError::NoProbe ? "no probe" : "out of range";
-  } else {
-    return fail(r.code() == SensorError::Timeout ? ControlError::Timeout : ControlError::Device, r.message());
-  }
+  if (c.dev.lvdt_count == 0) return fail(ControlError::Unavailable, "no LVDT configured");
+  std::vector<console::LvdtValue> out(c.dev.lvdt_count);
+  size_t failed = 0;
+  std::optional<core::Error<ControlError>> first_error;
+  read_powered(c, [&](size_t i, const Reading& r) {
+    out[i].id = c.dev.lvdt[i].id;
+    if (r) {
+      out[i].mm = r->mm;
+      out[i].state = "ok";
+    } else if (r.code() == SensorError::NoProbe || r.code() == SensorError::OverRange) {
+      out[i].state = state_of(r.code());
+    } else {
+      out[i].state = (r.code() == SensorError::Timeout ? "timeout: " : "error: ") + r.message();
+      ++failed;
+      if (!first_error)
+        first_error = fail(r.code() == SensorError::Timeout ? ControlError::Timeout : ControlError::Device, r.message());
+    }
+  });
+  if (failed == out.size()) return *first_error;  // nothing answered: the line or the port
   return out;
 }
 

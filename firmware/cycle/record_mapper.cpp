@@ -53,7 +53,9 @@ const core::wire::EpochSummary& RecordMapper::summary(const StepContext& c) {
   s.station_check = station_check(c.last.status);
   s.station_residual_um = std::isfinite(c.station_residual_mm) ? um(c.station_residual_mm) : INT32_MAX;
   s.lvdt_count = 0;
-  if (r.lvdt_mm) s.lvdt[s.lvdt_count++] = {c.dev.lvdt_id, um(*r.lvdt_mm)};
+  static_assert(hal::lvdt::kMaxChannels <= core::wire::kMaxLvdt);
+  for (size_t i = 0; i < c.dev.lvdt_count; ++i)
+    if (c.lvdt_mm[i]) s.lvdt[s.lvdt_count++] = {c.dev.lvdt[i].id, um(*c.lvdt_mm[i])};
   s.dh = {};
   if (c.processed) {
     const auto& dh = c.result.dh;

@@ -4,12 +4,14 @@
 // schedule, and this epoch's data (bundle, image, scan, result, station check, the stored
 // epoch). Every buffer is reserved in reserve() (EpochCycle::start()) from [capacities]:
 // the per-epoch path does not grow the heap.
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -97,6 +99,7 @@ struct StepContext {
   ImageDownload download;    // the image fetched from the instrument (GeoCOM FTR), if it keeps it
   core::pipeline::EpochResult result;
   bool processed = false;
+  std::array<std::optional<double>, hal::lvdt::kMaxChannels> lvdt_mm{};  // per channel of dev.lvdt (LvdtStep)
   console::StationCheckReport station;  // the last station check
   double station_residual_mm = 0;
   StoredEpoch last;
