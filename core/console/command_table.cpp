@@ -10,6 +10,15 @@ std::string_view first_word(std::string_view words) { return words.substr(0, wor
 
 }  // namespace
 
+std::vector<std::string> CommandTable::phrases() const {
+  std::vector<std::string> p{"help"};
+  for (const auto& c : commands_) {
+    p.emplace_back(c.words);
+    p.push_back("help " + std::string(c.words));
+  }
+  return p;
+}
+
 void CommandTable::add(CommandSpec spec) { commands_.push_back(std::move(spec)); }
 
 size_t CommandTable::match(const CommandSpec& c, const Tokens& t) {

@@ -6,6 +6,7 @@
 // login get a one-line error that says what to type instead. `help` and `help CMD` are
 // built in and generated from the table, so they always list everything.
 #include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -31,6 +32,8 @@ class CommandTable {
   void add(CommandSpec spec);
   Outcome dispatch(const Tokens& words, bool logged_in, TextOut& out) const;
   void help(const Tokens& topic, TextOut& out) const;
+  // What Tab completes: every command's words, "help" and "help" + every command's words.
+  std::vector<std::string> phrases() const;
 
  private:
   // How many leading words of `t` the command's words match (0 = not this command).

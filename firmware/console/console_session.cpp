@@ -1,6 +1,7 @@
 #include "firmware/console/console_session.hpp"
 
 #include "core/common/strings.hpp"
+#include "core/config/config_schema.hpp"
 
 namespace firmware::console {
 
@@ -13,6 +14,14 @@ ConsoleSession::ConsoleSession(ConsoleServices& services)
   events_.reserve(200);
   rows_.reserve(16);
   add_commands();
+  // Tab completes the commands, `help CMD`, the keys of `config set` and the sections of
+  // `config show`, all from their tables (the command table, the config schema).
+  std::vector<std::string> phrases = table_.phrases();
+  for (const auto& f : core::config::schema()) {
+    phrases.push_back(std::string("config set ") + f.section + "." + f.key);
+    phrases.push_back(std::string("config show ") + f.section);
+  }
+  editor_.set_completions(std::move(phrases));
 }
 
 void ConsoleSession::start(std::string& out) {
@@ -23,7 +32,11 @@ void ConsoleSession::start(std::string& out) {
   out_.clear();
 }
 
-void ConsoleSession::prompt() { out_.raw(logged_in_ ? "rgbdmon# " : "rgbdmon> "); }
+void ConsoleSession::prompt() {
+  const char* p = logged_in_ ? "rgbdmon# " : "rgbdmon> ";
+  out_.raw(p);
+  editor_.set_prompt(p);
+}
 
 void ConsoleSession::feed(std::string_view in, std::string& out) {
   for (char c : in) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/console/line_editor.hpp"
+#include "fed_keys.hpp"
 #include "core/console/text_out.hpp"
 #include "core/console/tokens.hpp"
 
@@ -11,27 +12,8 @@ using core::console::LineEditor;
 using core::console::TextOut;
 using core::console::Tokens;
 using Ev = LineEditor::Event;
-
-namespace {
-
-struct Fed {
-  std::vector<Ev> events;
-  std::vector<std::string> lines;
-  std::string echo;
-};
-
-Fed feed(LineEditor& e, std::string_view bytes) {
-  Fed f;
-  for (char c : bytes) {
-    const Ev ev = e.feed(c, f.echo);
-    if (ev == Ev::None) continue;
-    f.events.push_back(ev);
-    f.lines.emplace_back(ev == Ev::Line ? e.line() : "");
-  }
-  return f;
-}
-
-}  // namespace
+using console_test::Fed;
+using console_test::feed;
 
 TEST(LineEditor, EchoAndCrLfLineEnds) {
   LineEditor e(40);
@@ -72,7 +54,9 @@ TEST(LineEditor, OverlongLineIsReportedNotRun) {
 
 TEST(LineEditor, ControlKeysEscapesAndNonAscii) {
   LineEditor e(40);
-  auto f = feed(e, "ep\x1b[Aoch\x1b[D\x1bOB\t l\xc3\xa4ist\x01\r");
+  // Sequences that are no editing key (clear screen, Page Up, F1) and bytes that are no key
+  // are swallowed; the cursor keys edit (LineEditor.CursorKeys...).
+  auto f = feed(e, "ep\x1b[2Joch\x1b[5~\x1bOP l\xc3\xa4ist\x07\r");
   EXPECT_EQ(f.lines.at(0), "epoch list");
   f = feed(e, "junk\x03");
   EXPECT_EQ(f.events, std::vector<Ev>{Ev::Cancel});

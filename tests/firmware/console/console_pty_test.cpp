@@ -203,6 +203,28 @@ class ConsolePty : public ::testing::Test {
     return body;
   }
   std::string cmd(const std::string& line) { return type(line + "\r"); }
+
+  // Types like a person on a 9600-baud line: one byte at a time, a millisecond apart, so
+  // an escape sequence arrives split over several reads. Returns what came back once
+  // `until` is in it (or what there is after 5 s).
+  std::string keys(const std::string& bytes, const std::string& until) {
+    for (char c : bytes) {
+      EXPECT_EQ(::write(master, &c, 1), 1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::string got;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (got.find(until) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+      pollfd p{master, POLLIN, 0};
+      if (::poll(&p, 1, 50) <= 0) continue;
+      char buf[4096];
+      const ssize_t r = ::read(master, buf, sizeof buf);
+      if (r <= 0) break;
+      got.append(buf, size_t(r));
+    }
+    EXPECT_NE(got.find(until), std::string::npos) << "waited for: " << until << "\ngot: " << got;
+    return got;
+  }
 };
 
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
@@ -355,7 +377,7 @@ TEST_F(ConsolePty, WrongPinsLockTheLoginUntilTheClockPasses) {
 TEST_F(ConsolePty, LineEditingAndBadInput) {
   EXPECT_TRUE(has(type("statt\x7fus\r"), "  appliance           pty-test"));  // backspace
   EXPECT_TRUE(has(type("xx\x15status\r"), "  appliance"));                       // Ctrl-U
-  EXPECT_TRUE(has(type("\x1b[Astatus\r"), "  appliance"));                       // cursor key swallowed
+  EXPECT_TRUE(has(type("\x1b[A\r"), "  appliance"));  // Up recalls the last line (LineEditing tests the keys)
   EXPECT_EQ(cmd("frobnicate"), "error: unknown command 'frobnicate' (type 'help' for the list)\r\n");
   EXPECT_EQ(cmd("sh -c reboot"), "error: unknown command 'sh' (type 'help' for the list)\r\n");
   EXPECT_EQ(cmd("status; reboot"), "error: unknown command 'status;' (type 'help' for the list)\r\n");
@@ -405,4 +427,40 @@ TEST_F(ConsolePty, AttachOverTheUnixSocket) {
   stop = true;
   thread.join();
   ::unlink(sock.c_str());
+}
+
+// Issue 15 item 2: history, completion and editing as a technician types them.
+TEST_F(ConsolePty, HistoryCompletionAndEditingAsAPersonTypes) {
+  // Tab completes the command word by word and a config section from the schema.
+  EXPECT_EQ(keys("con\t", "config "), "config ");  // the echo of "con", then "fig "
+  EXPECT_EQ(keys("sh\t", "show "), "show ");
+  EXPECT_EQ(keys("al\t", "alarm "), "alarm ");
+  std::string out = keys("\r", "rgbdmon> ");
+  EXPECT_TRUE(has(out, "alarm.dh_limit_mm = 5\r\nalarm.significance = 0.05\r\n")) << out;
+  // Two tabs where nothing is shared: the candidates, then the prompt and the line again.
+  out = keys("help epoch \t", "rgbdmon> help epoch ");
+  EXPECT_TRUE(has(out, "\r\nlist  run  show\r\nrgbdmon> help epoch ")) << out;
+  out = keys("sh\t\r", "rgbdmon> ");
+  EXPECT_TRUE(has(out, "usage: epoch show N")) << out;
+  // A config key: "config set alarm.d" + Tab is the whole key.
+  out = keys("\x15" "config set alarm.d\t", "limit_mm ");
+  EXPECT_TRUE(has(out, "config set alarm.dh_limit_mm ")) << out;
+  out = keys("\x03", "rgbdmon> ");  // Ctrl-C: the line is gone
+  EXPECT_TRUE(has(out, "^C\r\n")) << out;
+  // History: Up brings back "epoch list 1", the cursor keys edit it into "epoch list 2300".
+  out = keys("epoch list 1\r", "rgbdmon> ");
+  EXPECT_TRUE(has(out, "       4  2026-06-01T10:00:00Z")) << out;
+  out = keys("\x1b[A", "epoch list 1");
+  out = keys("\x1b[D2\x1b[C\x7f\x1b[H\x1b[F300\r", "rgbdmon> ");  // Left, 2, Right, Backspace, Home, End, 300
+  EXPECT_TRUE(has(out, "error: '2300' is not a count (a number 1 .. 200)")) << out;
+  out = keys("\x1b[A\x1b[A\r", "rgbdmon> ");  // two back: "epoch list 1" again
+  EXPECT_TRUE(has(out, "       4  2026-06-01T10:00:00Z")) << out;
+  // Ctrl-W and Ctrl-A/E: "status" from "epoch status".
+  out = keys("epoch xyz\x17\x01\x1b[3~\x1b[3~\x1b[3~\x1b[3~\x1b[3~\x1b[3~\x05status\r", "rgbdmon> ");
+  EXPECT_TRUE(has(out, "  appliance           pty-test\r\n")) << out;
+  // The PIN is neither echoed nor kept in the history.
+  out = keys("login 2468\r", "rgbdmon# ");
+  EXPECT_TRUE(has(out, "login ****\r\nlogged in\r\n")) << out;
+  out = keys("\x1b[A", "status");
+  EXPECT_FALSE(has(out, "2468")) << out;
 }
