@@ -12,6 +12,7 @@
 #include "board/common/board_devices.hpp"
 #include "core/config/config.hpp"
 #include "hal/device/device_error.hpp"
+#include "hal/watchdog/watchdog.hpp"
 
 namespace board::common {
 
@@ -24,6 +25,10 @@ class Board {
   virtual BoardDevices devices() = 0;
   // The RTC wakes the board at unix_seconds (nothing to do where it has none).
   virtual core::Status<hal::device::DeviceError> set_wake_alarm(std::int64_t unix_seconds) { return {}; }
+  // A watchdog beside the board's own (systemd's WatchdogSec=, hal::systemd::SdNotifier),
+  // given before start(): the board kicks it wherever it kicks its own (a board on a
+  // simulated clock ignores it; `rgbdmon run` kicks it at every step as well).
+  virtual void add_service_watchdog(hal::watchdog::Watchdog*) {}
   // Whether the schedule runs on a simulated clock (days in seconds).
   virtual bool simulated_clock() const { return false; }
 };

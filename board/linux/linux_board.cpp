@@ -66,8 +66,9 @@ core::Status<DeviceError> LinuxBoard::start() {
   if (!absent(cfg_.watchdog.path)) {  // first: it guards the rest of the start-up too
     watchdog_ = std::make_unique<hal::watchdog::LinuxWatchdog>(cfg_.watchdog.path);
     if (auto st = watchdog_->start(std::chrono::seconds(cfg_.watchdog.timeout_s)); !st) return st.error();
-    clock_.attach(*watchdog_, hal::clock::Duration(watchdog_->timeout()) / 4);
   }
+  watchdogs_.set(watchdog_.get(), service_watchdog_);
+  if (watchdogs_.timeout().count() > 0) clock_.attach(watchdogs_, hal::clock::Duration(watchdogs_.timeout()) / 4);
 
   fs::path watch;
   if (ins.protocol == "geocom") {
@@ -141,7 +142,7 @@ board::common::BoardDevices LinuxBoard::devices() {
   d.sensor_power = sensor_power_.get();
   d.status_led = status_led_.get();
   d.wake_in = wake_in_.get();
-  d.watchdog = watchdog_.get();
+  d.watchdog = watchdogs_.empty() ? nullptr : &watchdogs_;
   d.importer = importer_.get();
   d.schedule_clock = &clock_;
   d.step_clock = &clock_;

@@ -17,7 +17,9 @@
 //                timeout_s at start(), kicked by the cycle before every step and by the
 //                clock in every wait (KickingClock, slices of a quarter of the timeout);
 //                the board's destructor stops it with the magic close (an orderly exit),
-//                a crash or hang leaves it armed.
+//                a crash or hang leaves it armed. A service watchdog (systemd's
+//                WatchdogSec=, add_service_watchdog) is kicked with it (WatchdogPair; the
+//                clock's slices are a quarter of the shorter timeout).
 //   [rtc]        wakealarm (sysfs path; "none" = not set by rgbdmon): set_wake_alarm().
 //   clock        the real (steady) clock for the schedule and for the step timeouts.
 // Imported epochs are moved to <data>/incoming. [instrument]/[lvdt] protocol = sim and
@@ -37,6 +39,7 @@
 #include "hal/lvdt/displacement_sensor.hpp"
 #include "hal/watchdog/kicking_clock.hpp"
 #include "hal/watchdog/linux_watchdog.hpp"
+#include "hal/watchdog/watchdog_pair.hpp"
 
 #ifdef linux  // predefined in the GNU dialects (-std=gnu++20); the project builds with -std=c++20
 #error "board::linux needs CMAKE_CXX_EXTENSIONS OFF: 'linux' is a predefined macro in GNU mode"
@@ -61,6 +64,7 @@ class LinuxBoard final : public board::common::Board {
   board::common::BoardDevices devices() override;
   // [rtc] wakealarm; nothing to do when none.
   core::Status<hal::device::DeviceError> set_wake_alarm(std::int64_t unix_seconds) override;
+  void add_service_watchdog(hal::watchdog::Watchdog* w) override { service_watchdog_ = w; }
 
   // The product's boards: a LinuxBoard, or for a simulated configuration an error that says
   // the simulator is in rgbdmon-sim.
@@ -75,6 +79,8 @@ class LinuxBoard final : public board::common::Board {
   hal::clock::SteadyClock steady_;
   hal::watchdog::KickingClock clock_{steady_};  // every driver and the cycle wait on it
   std::unique_ptr<hal::watchdog::LinuxWatchdog> watchdog_;
+  hal::watchdog::Watchdog* service_watchdog_ = nullptr;  // systemd's, kicked with the board's
+  hal::watchdog::WatchdogPair watchdogs_;
   std::unique_ptr<hal::serial::SerialPort> instrument_port_, lvdt_port_;
   std::unique_ptr<hal::instrument::MultiStation> instrument_;
   std::unique_ptr<hal::lvdt::DisplacementSensor> lvdt_;

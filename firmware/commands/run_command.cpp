@@ -6,6 +6,9 @@
 // libserialport, libgpiod, GeoCOM or bundle import, Modbus/ASCII LVDT, the real clock); in
 // rgbdmon-sim also the SimBoard (board/sim) for [instrument] protocol = sim. A device that
 // cannot be opened is one line naming it and exit status 1.
+// Under systemd (Type=notify, $NOTIFY_SOCKET): READY=1 once the cycle and the console are
+// up, STATUS=<step> as the cycle moves (its trace hook), WATCHDOG=1 beside the hardware
+// watchdog (the board kicks both; every step kicks it too) and STOPPING=1 at the end.
 #include <signal.h>
 
 #include <atomic>
@@ -28,6 +31,7 @@
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
+#include "hal/systemd/sd_notifier.hpp"
 #include "hal/tls/mbedtls_channel.hpp"
 
 namespace firmware::commands {
@@ -95,6 +99,8 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   if (!epochs || *epochs < 0) return error("--epochs must be a non-negative integer");
   auto maker = boards.maker(*args);
   if (!maker) return error(maker.message());
+  hal::systemd::SdNotifier notifier;  // does nothing unless systemd started us
+  if (auto st = notifier.open_from_environment(); !st) return error(st.message());
 
   console::ConfigEditor config;
   if (auto st = config.load(find_board_file(*board), *site); !st) return error(st.message());
@@ -114,6 +120,7 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   auto made = (*maker)(cfg, data);
   if (!made) return error(made.message());
   board::common::Board& wiring = **made;
+  if (notifier.watchdog_enabled()) wiring.add_service_watchdog(&notifier);
   if (auto st = wiring.start(); !st) return error(st.message());
   const bool simulated = wiring.simulated_clock();
   cycle::CycleDevices devices = wiring.devices();
@@ -156,7 +163,19 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   cycle.set_between_steps([&server] { server.poll_once(0); });
   // RGBDMON_TRACE=1: the steps and the commits on stderr (the power-loss test's marks)
   const bool trace = std::getenv("RGBDMON_TRACE") != nullptr;
-  if (trace) cycle.set_trace([](const char* mark) { std::fprintf(stderr, "rgbdmon trace: %s\n", mark); });
+  // systemd: each step's name as STATUS= (and a watchdog kick); a failed send is reported once.
+  bool notify_failed = false;
+  const auto notify = [&notifier, &notify_failed](const char* text) {
+    auto st = notifier.status(text);
+    if (st) st = notifier.kick();
+    if (!st && !notify_failed) std::fprintf(stderr, "rgbdmon run: systemd: %s\n", st.message().c_str());
+    notify_failed = !st;
+  };
+  if (trace || notifier.enabled())
+    cycle.set_trace([trace, &notify](const char* mark) {
+      if (trace) std::fprintf(stderr, "rgbdmon trace: %s\n", mark);
+      notify(mark);
+    });
 
   struct sigaction sa{};
   sa.sa_handler = on_signal;
@@ -166,6 +185,8 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   std::printf("rgbdmon run: board %s, data %s, console %s, every %lld s%s\n", board->c_str(), data.c_str(),
               socket.c_str(), (long long)cfg.schedule_interval_s, simulated ? " (simulated clock)" : "");
   std::int64_t next_due_s = std::int64_t(std::time(nullptr)) + cfg.schedule_interval_s;  // for the RTC
+  if (notifier.enabled())
+    if (auto st = notifier.ready(); !st) std::fprintf(stderr, "rgbdmon run: systemd: %s\n", st.message().c_str());
   for (std::int64_t n = 0; !g_stop && (*epochs == 0 || n < *epochs); ++n) {
     if (n > 0) {
       server.poll_once(200);  // the console's commands run while the cycle sleeps
@@ -176,7 +197,14 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
       cycle.sleep_until_next();
     }
     next_due_s = std::int64_t(std::time(nullptr)) + cfg.schedule_interval_s;
-    print_epoch(cycle.run_epoch_now());
+    const cycle::StoredEpoch& done = cycle.run_epoch_now();
+    print_epoch(done);
+    if (notifier.enabled()) {
+      char text[160];
+      std::snprintf(text, sizeof text, "sleeping; epoch %lld %s%s, next in %lld s", (long long)done.record.id,
+                    done.record.status.c_str(), done.record.alarm ? " ALARM" : "", (long long)cfg.schedule_interval_s);
+      notify(text);
+    }
   }
   // what the last epoch queued leaves before the appliance stops (or powers down)
   if (link && trace) std::fprintf(stderr, "rgbdmon trace: uplink\n");
@@ -185,6 +213,8 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
       std::fprintf(stderr, "rgbdmon run: uplink: %s (kept in the outbox)\n", st.message().c_str());
   std::printf("rgbdmon run: %lld epochs in %s (raw files in %s)\n", (long long)cycle.epochs_run(),
               db.file().c_str(), (data / "raw").c_str());
+  if (notifier.enabled())
+    if (auto st = notifier.stop(); !st) std::fprintf(stderr, "rgbdmon run: systemd: %s\n", st.message().c_str());
   // A board that sleeps after the run ([rtc] wakealarm): the RTC wakes it for the next epoch.
   if (!simulated && cfg.rtc.wakealarm != "none") {
     if (auto st = wiring.set_wake_alarm(next_due_s); !st) return error(st.message());

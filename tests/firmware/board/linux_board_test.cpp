@@ -24,6 +24,8 @@
 #include "hal/geocom/sim/sim_geocom_device.hpp"
 #include "hal/simdev/sim_gpio.hpp"
 #include "hal/lvdt/sim/sim_lvdt.hpp"
+#include "hal/systemd/sd_notifier.hpp"
+#include "tests/hal/common/notify_listener.hpp"
 #include "tests/hal/common/read_text.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
@@ -199,6 +201,12 @@ TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
     hal::simdev::SimGpioChip sim_chip({"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"});
     auto* chip = &sim_chip;
     LinuxBoard board(cfg, data, sim_lines(sim_chip));
+    // systemd's watchdog (WatchdogSec=30) beside the board's: kicked wherever the board's is.
+    rgbdmon_test::NotifyListener systemd(true);
+    hal::systemd::SdNotifier service;
+    ASSERT_TRUE(service.open(systemd.name(), 30000000));
+    board.add_service_watchdog(&service);
+    systemd.collect();
     auto st = board.start();
     ASSERT_TRUE(st) << st.message();
     auto dev = board.devices();
@@ -252,6 +260,9 @@ TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
     const std::string kicks = rgbdmon_test::read_text(tmp.file("watchdog"));
     EXPECT_GE(std::count(kicks.begin(), kicks.end(), 'k'), 11) << kicks;
     EXPECT_EQ(kicks.find('V'), std::string::npos);
+    const auto notes = systemd.collected();  // each kick a WATCHDOG=1 too
+    EXPECT_GE(notes.size(), 11u);
+    for (const auto& m : notes) EXPECT_EQ(m, "WATCHDOG=1");
 
     ASSERT_TRUE(board.set_wake_alarm(1800003600));
     EXPECT_EQ(rgbdmon_test::read_text(tmp.file("wakealarm")), "1800003600\n");
@@ -420,3 +431,46 @@ TEST(ProductBinary, CarriesNoSimulator) {
 }
 
 }  // namespace
+
+// Issue 15 item 5: under systemd (Type=notify) `rgbdmon run` says READY=1 once started,
+// the cycle's steps as STATUS= lines, WATCHDOG=1 (WatchdogSec=) and STOPPING=1 at the end,
+// on the datagram socket NOTIFY_SOCKET names. One small simulated epoch (rgbdmon-sim; the
+// same run command as the product's).
+TEST(SystemdNotify, RunSendsReadyStatusWatchdogAndStopping) {
+  auto [help, rc0] = shell(RGBDMON_BINARY_DIR "/bin/rgbdmon-sim run --help");
+  if (cannot_run(rc0)) GTEST_SKIP() << "the built rgbdmon-sim cannot run here: " << help;
+  rgbdmon_test::TempDir tmp;
+  const fs::path site = tmp.file("site.conf"), data = tmp.file("data");
+  fs::create_directories(data);
+  std::ofstream(site) << "[appliance]\nid = notify-test\ndata_dir = data\nschedule_interval_s = 600\n"
+                         "raw_quota_mb = 16\n[capacities]\nimage_width = 320\nimage_height = 240\n"
+                         "scan_points = 20000\nfeatures = 2000\n[station]\ntolerance_mm = 3.0\n"
+                         "point = CP1 10.000 25.000 1.500\npoint = CP2 -8.000 24.000 1.200\n"
+                         "point = CP3 0.500 30.000 3.000\n[alarm]\ndh_limit_mm = 5.0\n[console]\n"
+                         "pin_file = " << (data / "console.pin").string() << "\nsocket = /tmp/rgbdmon-notify-test-"
+                      << ::getpid() << ".sock\n";
+  rgbdmon_test::NotifyListener systemd(true);
+  ASSERT_TRUE(systemd.ok());
+  systemd.collect();
+  auto [out, rc] = shell("cd " + tmp.file(".") + " && NOTIFY_SOCKET=" + systemd.name() +
+                         " WATCHDOG_USEC=60000000 " RGBDMON_BINARY_DIR "/bin/rgbdmon-sim run --board sim --config " +
+                         site.string() + " --data " + data.string() + " --once --loads 0");
+  const std::vector<std::string> notes = systemd.collected();
+  ASSERT_EQ(rc, 0) << out;
+  ASSERT_GE(notes.size(), 4u) << out;
+  const auto at = [&notes](const std::string& m) {
+    return size_t(std::find(notes.begin(), notes.end(), m) - notes.begin());
+  };
+  std::string all;
+  for (const auto& m : notes) all += m + "|";
+  EXPECT_LT(at("READY=1"), at("STATUS=wake")) << all;  // ready before the first epoch
+  for (const char* step : {"STATUS=power on", "STATUS=station check", "STATUS=image and scan", "STATUS=lvdt",
+                           "STATUS=process", "STATUS=persist"})
+    EXPECT_LT(at(step), notes.size()) << step << ": " << all;
+  EXPECT_LT(at("STATUS=wake"), at("STATUS=persist")) << all;
+  EXPECT_GE(std::count(notes.begin(), notes.end(), "WATCHDOG=1"), 5) << all;
+  EXPECT_TRUE(std::any_of(notes.begin(), notes.end(),
+                          [](const std::string& m) { return m.rfind("STATUS=sleeping; epoch 1 ok", 0) == 0; }))
+      << all;
+  EXPECT_EQ(notes.back(), "STOPPING=1") << all;
+}

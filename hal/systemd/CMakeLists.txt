@@ -1,0 +1,1 @@
+rgbdmon_module(hal_systemd DEPS hal_watchdog)
