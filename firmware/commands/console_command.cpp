@@ -23,6 +23,7 @@
 #include "firmware/console/offline_control.hpp"
 #include "firmware/console/pin_file.hpp"
 #include "firmware/console/pin_store.hpp"
+#include "hal/clock/rtc_wake_alarm.hpp"
 
 namespace firmware::commands {
 
@@ -122,7 +123,13 @@ int console_main(int argc, char** argv) {
   PinStore pin_store(cfg.console.pin_file, pin ? std::move(*pin) : std::nullopt);
   core::console::PinGuard guard(pin_store.verifier(), int(cfg.console.pin_attempts), cfg.console.pin_lockout_s * 1000,
                                 steady_ms);
-  OfflineControl control;
+  // Between wakes (the BeagleBone's one-shot epochs) the device commands say when the next
+  // wake is: the RTC wake alarm that the last `rgbdmon run --once` set ([rtc] wakealarm).
+  OfflineControl control([&cfg]() -> std::string {
+    if (cfg.rtc.wakealarm.empty() || cfg.rtc.wakealarm == "none") return "";
+    auto t = hal::clock::RtcWakeAlarm(cfg.rtc.wakealarm).get();
+    return t && *t > std::int64_t(std::time(nullptr)) ? iso_utc(std::time_t(*t)) : "";  // a past one has fired
+  });
   ConsoleServices services{config, db, &ring, control, guard, pin_problem, now_iso};
   ConsoleServer server(services);
   if (tty)

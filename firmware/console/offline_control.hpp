@@ -1,12 +1,21 @@
 #pragma once
 // ApplianceControl for a console that runs without the epoch cycle in its process
-// (`rgbdmon console --tty ...`): device and cycle commands say so and point to --attach.
+// (`rgbdmon console --tty ...`; on the BeagleBone between two wakes, as the cycle runs as a
+// one-shot per epoch): device and cycle commands say so, when the next wake is (the RTC
+// wake alarm, if the caller can tell) and that during a wake `rgbdmon console --attach`
+// reaches the running cycle.
+#include <functional>
+#include <string>
+
 #include "firmware/console/appliance_control.hpp"
 
 namespace firmware::console {
 
 class OfflineControl final : public ApplianceControl {
  public:
+  // next_wake: the next wake as ISO 8601 UTC, "" = not known (none = never asked).
+  explicit OfflineControl(std::function<std::string()> next_wake = {}) : next_wake_(std::move(next_wake)) {}
+
   ApplianceStatus status() override;
   core::Result<EpochOutcome, ControlError> run_epoch() override;
   core::Result<std::vector<LvdtValue>, ControlError> read_lvdt() override;
@@ -15,6 +24,12 @@ class OfflineControl final : public ApplianceControl {
   std::vector<SelfTestItem> self_test() override;
   void reference_changed(std::int64_t) override {}
   void config_changed(const core::config::Config&) override {}
+
+ private:
+  std::string next_wake() const { return next_wake_ ? next_wake_() : std::string(); }
+  core::Error<ControlError> offline() const;
+
+  std::function<std::string()> next_wake_;
 };
 
 }  // namespace firmware::console
