@@ -1,7 +1,8 @@
 #pragma once
 // One technician's console session (on the tty or over the UNIX socket), independent of
-// the transport: bytes in, bytes out. It owns a line editor (echo, backspace, line length
-// limit), the command table and the login state; the commands work against the shared
+// the transport: bytes in, bytes out. It owns a line editor (core/console/line_editor.hpp:
+// editing keys, history, Tab completion of the commands and of the config schema's keys),
+// the command table and the login state; the commands work against the shared
 // ConsoleServices. Output is plain ASCII, CRLF, at most 80 columns, no tabs.
 //
 // Commands: help [CMD], status, epoch run, epoch list [N], epoch show N, reference set N*,
