@@ -41,12 +41,16 @@ std::string_view LineEditor::history(size_t k) const {
 }
 
 bool LineEditor::masked() const {
-  return !mask_prefix_.empty() && buf_.size() >= mask_prefix_.size() &&
-         std::string_view(buf_).substr(0, mask_prefix_.size()) == mask_prefix_;
+  return mask_sticky_ || (!mask_prefix_.empty() && buf_.size() >= mask_prefix_.size() &&
+                          std::string_view(buf_).substr(0, mask_prefix_.size()) == mask_prefix_);
 }
 
+// Masked: everything after the first space ("login " + PIN), or the whole line when the
+// prefix was edited into one word.
 char LineEditor::shown_char(size_t i) const {
-  return i >= mask_prefix_.size() && masked() ? '*' : buf_[i];
+  if (!masked()) return buf_[i];
+  const size_t space = buf_.find(' ');
+  return space == std::string::npos || i > space ? '*' : buf_[i];
 }
 
 void LineEditor::reset_line() {
@@ -54,6 +58,7 @@ void LineEditor::reset_line() {
   shown_.clear();
   cur_ = shown_cur_ = 0;
   overlong_ = false;
+  mask_sticky_ = false;
   hist_pos_ = 0;
 }
 
@@ -86,6 +91,7 @@ void LineEditor::redraw(std::string& echo) {
   const size_t old_len = shown_.size(), new_len = buf_.size();
   size_t d = 0;
   const size_t common = std::min(old_len, new_len);
+  mask_sticky_ = masked();  // once a PIN is on the line, editing the prefix does not show it
   while (d < common && shown_[d] == shown_char(d)) ++d;
   if (d == common && old_len == new_len) {
     move(shown_cur_, cur_, echo);

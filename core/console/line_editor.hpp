@@ -20,7 +20,8 @@
 // up to the end of the word (and a space when the word is complete); when nothing is
 // shared it lists the candidate words and redraws the prompt and the line.
 // The line never holds more than `max_len` characters: an overlong line is reported as
-// such on Enter, not cut and run. Characters after the masking prefix echo as '*'.
+// such on Enter, not cut and run. Characters after the masking prefix echo as '*'; once
+// masked, a line stays masked until it ends (editing the prefix away masks it whole).
 #include <string>
 #include <string_view>
 #include <vector>
@@ -81,6 +82,7 @@ class LineEditor {
   size_t cur_ = 0;        // cursor in buf_
   size_t shown_cur_ = 0;  // where the terminal's cursor is, in shown_
   bool overlong_ = false;
+  bool mask_sticky_ = false;  // the line was masked once: it stays masked until it ends
   bool last_cr_ = false;
   Esc esc_ = Esc::None;
   unsigned esc_param_ = 0;

@@ -153,6 +153,18 @@ TEST(LineEditing, TabCompletesCommandsAndConfigKeys) {
   EXPECT_EQ(f.echo, "frob\a\b\b\b\b\a\x1b[Jlogin **\a");
 }
 
+TEST(LineEditing, APinStaysMaskedWhenThePrefixIsEdited) {
+  auto e = with_prompt();
+  // Ctrl-A, Right x6 (after "login "), Backspace: "login1234", shown as stars, all of it.
+  auto f = feed(e, std::string("login 1234\x01") + kRight + kRight + kRight + kRight + kRight + kRight + "\x7f");
+  EXPECT_EQ(f.echo, "login ****\x1b[10Dlogin \x1b[6D********* \b\b\b\b\b");
+  f = feed(e, "\r");
+  EXPECT_EQ(f.lines.at(0), "login1234");
+  EXPECT_EQ(e.history_size(), 0u);  // nor kept in the history
+  f = feed(e, "login1234\r");      // a line that never had the prefix is shown as typed
+  EXPECT_EQ(f.echo, "login1234\r\n");
+}
+
 TEST(LineEditing, LinesLongerThanARowMoveAcrossRows) {
   auto e = with_prompt(60, 4, 20);  // prompt 9 columns + 15 characters on a 20-column terminal
   auto f = feed(e, "abcdefghijklmno");
