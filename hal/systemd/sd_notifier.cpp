@@ -1,6 +1,7 @@
 #include "hal/systemd/sd_notifier.hpp"
 
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -47,9 +48,12 @@ core::Status<DeviceError> SdNotifier::open(std::string socket, std::uint64_t wat
   if (socket_.size() >= sizeof addr.sun_path || (socket_[0] != '/' && socket_[0] != '@'))
     return fail(DeviceError::BadConfig, strprintf("NOTIFY_SOCKET=%s: not an absolute path or @abstract name of at "
                                                   "most %zu bytes", socket_.c_str(), sizeof addr.sun_path - 1));
-  fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) return fail(device::device_error_from_errno(errno), strprintf("NOTIFY_SOCKET=%s: socket: %s",
                                                                            socket_.c_str(), std::strerror(errno)));
+  // A full queue (systemd busy) waits at most this long, then the message is an error.
+  const timeval limit{kSendTimeoutMs / 1000, (kSendTimeoutMs % 1000) * 1000};
+  ::setsockopt(fd_, SOL_SOCKET, SO_SNDTIMEO, &limit, sizeof limit);
   return {};
 }
 

@@ -8,8 +8,9 @@
 // watchdog (hal::watchdog::WatchdogPair) by the cycle before every step and by the
 // KickingClock in every wait (a quarter of the shorter timeout).
 // Without $NOTIFY_SOCKET (not started by systemd) every call does nothing and succeeds.
-// A message is built in a fixed buffer and sent non-blocking: nothing allocates after
-// open(). Errors name the socket.
+// A message is built in a fixed buffer: nothing allocates after open(). A UNIX datagram
+// queue holds about 10 messages; when it is full (systemd busy) a send waits up to
+// kSendTimeoutMs, then fails. Errors name the socket.
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -24,6 +25,7 @@ using device::DeviceError;
 class SdNotifier final : public watchdog::Watchdog {
  public:
   static constexpr size_t kMaxMessage = 256;  // STATUS= texts are cut to fit
+  static constexpr int kSendTimeoutMs = 1000;
 
   SdNotifier() = default;
   ~SdNotifier() override;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -101,6 +102,26 @@ TEST(SdNotifier, ErrorsNameTheSocket) {
   auto s = n.ready();
   ASSERT_FALSE(s);
   EXPECT_EQ(s.message().rfind("NOTIFY_SOCKET=" + gone + ": ", 0), 0u) << s.message();
+}
+
+// systemd not reading: the queue fills, a send waits kSendTimeoutMs and then fails (the
+// appliance goes on; its own watchdog still guards it). Nothing is lost before that.
+TEST(SdNotifier, AFullQueueWaitsThenFails) {
+  NotifyListener systemd(true);
+  SdNotifier n;
+  ASSERT_TRUE(n.open(systemd.name(), 20000000));
+  int sent = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  core::Status<hal::device::DeviceError> st;
+  while (sent < 100 && (st = n.kick())) ++sent;
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  ASSERT_FALSE(st);
+  EXPECT_GE(sent, 5);
+  EXPECT_GE(waited, std::chrono::milliseconds(SdNotifier::kSendTimeoutMs - 100));
+  EXPECT_LT(waited, std::chrono::milliseconds(3 * SdNotifier::kSendTimeoutMs));
+  EXPECT_EQ(st.message().rfind("NOTIFY_SOCKET=" + systemd.name() + ": ", 0), 0u) << st.message();
+  EXPECT_EQ(systemd.drain(1000).size(), size_t(sent));
+  EXPECT_TRUE(n.kick());  // read: room again
 }
 
 TEST(WatchdogPair, KicksBothAndTheKickingClockFeedsSystemdInLongWaits) {
