@@ -74,18 +74,9 @@ TEST(E57RoundTrip, ImportThenProcessGivesTheSameDisplacements) {
   const fs::path dir = fs::temp_directory_path() / ("rgbdmon-e57-" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "e57");
-  hal::sim::SimConfig cfg;
-  cfg.camera_model = hal::sim::CameraModel::Pinhole;
-  cfg.width = 648;
-  cfg.height = 486;
-  cfg.pixel_angle_arcsec = 73.2;
-  cfg.scan_points = 40000;
-  cfg.loads_mm = {0, 7.96};
-  cfg.origin = core::geometry::Vec3(512345.678, 5012345.678, 312.5);  // national grid: doubles matter
-  ASSERT_TRUE(hal::sim::Simulator::validate(cfg));
-  hal::sim::Simulator sim(cfg);
-  std::vector<hal::sim::EpochReport> reports;
-  ASSERT_TRUE(sim.run(dir / "sim", reports));
+  const hal::sim::SimConfig cfg = rgbdmon_test::round_trip_config(hal::sim::CameraModel::Pinhole);
+  rgbdmon_test::simulate_round_trip(cfg, dir);
+  if (HasFatalFailure()) return;
   for (const char* e : {"epoch-00", "epoch-01"}) bundle_to_e57(dir / "sim" / e, dir / "e57" / (std::string(e) + ".e57"));
   if (HasFatalFailure()) return;
 

@@ -72,19 +72,9 @@ void bundle_to_job(const fs::path& bundle, const fs::path& dir, const hal::sim::
 TEST(JobXmlRoundTrip, ImportThenProcessGivesTheSameDisplacements) {
   const fs::path dir = fs::temp_directory_path() / ("rgbdmon-jxl-" + std::to_string(getpid()));
   fs::remove_all(dir);
-  hal::sim::SimConfig cfg;
-  cfg.camera_model = hal::sim::CameraModel::PixelAngle;
-  cfg.width = 648;
-  cfg.height = 486;
-  cfg.pixel_angle_arcsec = 73.2;
-  cfg.scan_points = 40000;
-  cfg.loads_mm = {0, 7.96};
-  cfg.origin = core::geometry::Vec3(512345.678, 5012345.678, 312.5);  // national grid: doubles matter
-  ASSERT_TRUE(hal::sim::Simulator::validate(cfg));
-  hal::sim::Simulator sim(cfg);
-  std::vector<hal::sim::EpochReport> reports;
-  ASSERT_TRUE(sim.run(dir / "sim", reports));
-  ASSERT_EQ(reports.size(), 2u);
+  const hal::sim::SimConfig cfg = rgbdmon_test::round_trip_config(hal::sim::CameraModel::PixelAngle);
+  rgbdmon_test::simulate_round_trip(cfg, dir);
+  if (HasFatalFailure()) return;
   for (int i = 0; i < 2; ++i) {
     const std::string e = i == 0 ? "epoch-00" : "epoch-01";
     auto meta = core::io::read_epoch_meta(dir / "sim" / e);

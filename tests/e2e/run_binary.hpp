@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <vector>
 
+#include "hal/sim/simulator.hpp"
 #include "tests/hal/common/read_text.hpp"
 
 namespace rgbdmon_test {
@@ -74,6 +75,28 @@ inline CsvDifference compare_displacements(const std::filesystem::path& a, const
       if (h == "ref_u" || h == "ref_v" || h == "cur_u" || h == "cur_v") d.px = std::max(d.px, std::abs(x - y));
     }
   return d;
+}
+
+// The import round trips' two epochs: a small beam (648 x 486 px, 40k scan points), unloaded
+// then 7.96 mm, at national-grid coordinates (doubles matter), simulated into dir/sim.
+inline hal::sim::SimConfig round_trip_config(hal::sim::CameraModel model) {
+  hal::sim::SimConfig cfg;
+  cfg.camera_model = model;
+  cfg.width = 648;
+  cfg.height = 486;
+  cfg.pixel_angle_arcsec = 73.2;
+  cfg.scan_points = 40000;
+  cfg.loads_mm = {0, 7.96};
+  cfg.origin = core::geometry::Vec3(512345.678, 5012345.678, 312.5);
+  return cfg;
+}
+
+inline void simulate_round_trip(const hal::sim::SimConfig& cfg, const std::filesystem::path& dir) {
+  ASSERT_TRUE(hal::sim::Simulator::validate(cfg));
+  hal::sim::Simulator sim(cfg);
+  std::vector<hal::sim::EpochReport> reports;
+  ASSERT_TRUE(sim.run(dir / "sim", reports));
+  ASSERT_EQ(reports.size(), 2u);
 }
 
 }  // namespace rgbdmon_test
