@@ -37,7 +37,8 @@ set(RGBDMON_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/
 if(RGBDMON_FUZZ)
   # The parsers that meet outside bytes, instrumented for coverage and ASan/UBSan; OpenCV
   # (linked by core_io for images) stays uninstrumented. Of hal only the pure device codecs
-  # (hal/<device>/codec); no drivers, board, firmware or tests.
+  # (hal/<device>/codec) and the configuration schema (firmware/config); no drivers, board,
+  # other firmware or tests.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,6 +47,7 @@ if(RGBDMON_FUZZ)
   endforeach()
   add_subdirectory(hal/geocom/codec)  # pure codecs of the device components (no OS code)
   add_subdirectory(hal/lvdt/codec)
+  add_subdirectory(firmware/config)  # the schema on the INI syntax (device settings: header-only)
   add_subdirectory(tests/fuzz)
   return()
 endif()

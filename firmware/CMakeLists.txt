@@ -2,6 +2,7 @@
 # Two programs: the product `rgbdmon` (board/linux only: no simulator in it, checked with
 # nm by tests/firmware/board) and the SITL-style `rgbdmon-sim` (the same commands, plus
 # `simulate` and `run --board sim` with board/sim and the hal/sim scene).
+add_subdirectory(config)
 add_subdirectory(cycle)
 add_subdirectory(uplink)
 add_subdirectory(storage)

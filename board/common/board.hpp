@@ -10,7 +10,7 @@
 #include <string>
 
 #include "board/common/board_devices.hpp"
-#include "core/config/config.hpp"
+#include "board/common/board_settings.hpp"
 #include "hal/device/device_error.hpp"
 #include "hal/watchdog/watchdog.hpp"
 
@@ -35,6 +35,6 @@ class Board {
 
 // The board for a configuration and data directory, or why there is none in this binary.
 using BoardMaker = std::function<core::Result<std::unique_ptr<Board>, hal::device::DeviceError>(
-    const core::config::Config& config, const std::filesystem::path& data_dir)>;
+    const BoardSettings& settings, const std::filesystem::path& data_dir)>;
 
 }  // namespace board::common

@@ -30,13 +30,13 @@ core::Error<DeviceError> named(const char* what, const core::Error<DeviceError>&
 
 }  // namespace
 
-LinuxBoard::LinuxBoard(const core::config::Config& config, const fs::path& data_dir, LineOpener lines)
-    : cfg_(config), store_dir_(data_dir / "incoming"), lines_(std::move(lines)) {
-  if (cfg_.lvdt.channels.empty()) cfg_.lvdt.channels.push_back(cfg_.lvdt.key_channel());  // a Config made in code
+LinuxBoard::LinuxBoard(const board::common::BoardSettings& settings, const fs::path& data_dir, LineOpener lines)
+    : settings_(settings), store_dir_(data_dir / "incoming"), lines_(std::move(lines)) {
+  if (settings_.lvdt.channels.empty()) settings_.lvdt.channels.push_back(settings_.lvdt.key_channel());  // settings made in code
   if (!lines_)
     lines_ = [this](const std::string& name, hal::gpio::Direction direction)
         -> core::Result<std::unique_ptr<hal::gpio::GpioLine>, DeviceError> {
-      auto l = hal::gpio::GpiodLine::open({cfg_.gpio.chip, name, direction, false, "rgbdmon"});
+      auto l = hal::gpio::GpiodLine::open({settings_.gpio.chip, name, direction, false, "rgbdmon"});
       if (!l) return l.error();
       return std::unique_ptr<hal::gpio::GpioLine>(std::make_unique<hal::gpio::GpiodLine>(std::move(*l)));
     };
@@ -58,16 +58,16 @@ core::Result<std::unique_ptr<hal::gpio::GpioLine>, DeviceError> LinuxBoard::open
 }
 
 core::Status<DeviceError> LinuxBoard::start() {
-  const auto& ins = cfg_.instrument;
-  const auto& lv = cfg_.lvdt;
-  if (ins.protocol == "sim" || lv.protocol == "sim" || cfg_.gpio.chip == "sim")
+  const auto& ins = settings_.instrument;
+  const auto& lv = settings_.lvdt;
+  if (ins.protocol == "sim" || lv.protocol == "sim" || settings_.gpio.chip == "sim")
     return core::fail(DeviceError::BadConfig,
                       "[instrument]/[lvdt] protocol = sim or [gpio] chip = sim is the simulated board: "
                       "rgbdmon-sim run --board sim");
 
-  if (!absent(cfg_.watchdog.path)) {  // first: it guards the rest of the start-up too
-    watchdog_ = std::make_unique<hal::watchdog::LinuxWatchdog>(cfg_.watchdog.path);
-    if (auto st = watchdog_->start(std::chrono::seconds(cfg_.watchdog.timeout_s)); !st) return st.error();
+  if (!absent(settings_.watchdog.path)) {  // first: it guards the rest of the start-up too
+    watchdog_ = std::make_unique<hal::watchdog::LinuxWatchdog>(settings_.watchdog.path);
+    if (auto st = watchdog_->start(std::chrono::seconds(settings_.watchdog.timeout_s)); !st) return st.error();
   }
   watchdogs_.set(watchdog_.get(), service_watchdog_);
   if (watchdogs_.timeout().count() > 0) clock_.attach(watchdogs_, hal::clock::Duration(watchdogs_.timeout()) / 4);
@@ -90,7 +90,7 @@ core::Status<DeviceError> LinuxBoard::start() {
   if (!ls) return ls.error();
   lvdt_port_ = std::make_unique<hal::serial::LibSerialPort>(*ls, clock_);
   if (auto st = lvdt_port_->open(); !st) return named("lvdt", st.error());
-  const std::chrono::milliseconds timeout(cfg_.cycle.lvdt_ms);
+  const std::chrono::milliseconds timeout(settings_.lvdt_timeout_ms);
   if (lv.protocol == "ascii" && lv.channels.size() > 1)
     return core::fail(DeviceError::BadConfig, "[lvdt] channel: protocol = ascii reads one gauge per line, " +
                                                   std::to_string(lv.channels.size()) + " channels configured");
@@ -109,7 +109,7 @@ core::Status<DeviceError> LinuxBoard::start() {
     }
   }
 
-  const auto& g = cfg_.gpio;
+  const auto& g = settings_.gpio;
   auto power = open_line("instrument_power", g.instrument_power, hal::gpio::Direction::Output);
   if (!power) return power.error();
   power_ = std::move(*power);
@@ -143,7 +143,7 @@ core::Status<DeviceError> LinuxBoard::start() {
 board::common::BoardDevices LinuxBoard::devices() {
   board::common::BoardDevices d;
   d.instrument = instrument_.get();
-  for (size_t i = 0; i < lvdt_count_; ++i) d.lvdt[i] = {cfg_.lvdt.channels[i].id, lvdt_[i].get()};
+  for (size_t i = 0; i < lvdt_count_; ++i) d.lvdt[i] = {settings_.lvdt.channels[i].id, lvdt_[i].get()};
   d.lvdt_count = lvdt_count_;
   d.instrument_power = power_.get();
   d.alarm_out = alarm_.get();
@@ -158,7 +158,7 @@ board::common::BoardDevices LinuxBoard::devices() {
 }
 
 board::common::BoardMaker LinuxBoard::maker() {
-  return [](const core::config::Config& c, const fs::path& data)
+  return [](const board::common::BoardSettings& c, const fs::path& data)
              -> core::Result<std::unique_ptr<board::common::Board>, DeviceError> {
     if (c.instrument.protocol == "sim" || c.lvdt.protocol == "sim" || c.gpio.chip == "sim")
       return core::fail(DeviceError::BadConfig,
@@ -169,8 +169,8 @@ board::common::BoardMaker LinuxBoard::maker() {
 }
 
 core::Status<DeviceError> LinuxBoard::set_wake_alarm(std::int64_t unix_seconds) {
-  if (absent(cfg_.rtc.wakealarm)) return {};
-  return hal::clock::RtcWakeAlarm(cfg_.rtc.wakealarm).set(unix_seconds);
+  if (absent(settings_.rtc.wakealarm)) return {};
+  return hal::clock::RtcWakeAlarm(settings_.rtc.wakealarm).set(unix_seconds);
 }
 
 }  // namespace board::linux

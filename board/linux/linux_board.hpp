@@ -32,7 +32,7 @@
 #include <memory>
 
 #include "board/common/board.hpp"
-#include "core/config/config.hpp"
+#include "board/common/board_settings.hpp"
 #include "hal/clock/clock.hpp"
 #include "hal/device/device_error.hpp"
 #include "hal/gpio/gpiod_line.hpp"
@@ -59,7 +59,7 @@ class LinuxBoard final : public board::common::Board {
   using LineOpener = std::function<core::Result<std::unique_ptr<hal::gpio::GpioLine>, hal::device::DeviceError>(
       const std::string& name, hal::gpio::Direction direction)>;
 
-  LinuxBoard(const core::config::Config& config, const std::filesystem::path& data_dir, LineOpener lines = nullptr);
+  LinuxBoard(const board::common::BoardSettings& settings, const std::filesystem::path& data_dir, LineOpener lines = nullptr);
   ~LinuxBoard() override;
 
   core::Status<hal::device::DeviceError> start() override;
@@ -76,7 +76,7 @@ class LinuxBoard final : public board::common::Board {
   core::Result<std::unique_ptr<hal::gpio::GpioLine>, hal::device::DeviceError> open_line(
       const std::string& key, const std::string& name, hal::gpio::Direction direction);
 
-  core::config::Config cfg_;
+  board::common::BoardSettings settings_;
   std::filesystem::path store_dir_;
   hal::clock::SteadyClock steady_;
   hal::watchdog::KickingClock clock_{steady_};  // every driver and the cycle wait on it

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "board/common/board.hpp"
-#include "core/config/config.hpp"
+#include "board/common/board_settings.hpp"
 #include "board/sim/sim_exporting_station.hpp"
 #include "board/sim/sim_power_line.hpp"
 #include "hal/clock/sim_clock.hpp"
@@ -48,7 +48,7 @@ struct SimBoardOptions {
 
 class SimBoard final : public board::common::Board {
  public:
-  SimBoard(const core::config::Config& config, const std::filesystem::path& data_dir, SimBoardOptions options = {});
+  SimBoard(const board::common::BoardSettings& settings, const std::filesystem::path& data_dir, SimBoardOptions options = {});
   ~SimBoard() override;
 
   // Starts the devices and opens the drivers; the message names what failed.
@@ -69,7 +69,7 @@ class SimBoard final : public board::common::Board {
   const std::filesystem::path& import_dir() const { return import_dir_; }
 
  private:
-  core::config::Config cfg_;
+  board::common::BoardSettings settings_;
   SimBoardOptions opt_;
   std::filesystem::path dev_dir_, import_dir_, store_dir_;
   hal::clock::SteadyClock steady_;

@@ -34,7 +34,7 @@ std::string_view strip_comment(std::string_view s) {
 
 }  // namespace
 
-ConfigResult<IniDocument> IniDocument::parse(std::string_view text, std::string file_name) {
+IniResult<IniDocument> IniDocument::parse(std::string_view text, std::string file_name) {
   IniDocument doc;
   doc.file_ = std::move(file_name);
   size_t pos = 0;
@@ -49,29 +49,29 @@ ConfigResult<IniDocument> IniDocument::parse(std::string_view text, std::string 
   return doc;
 }
 
-ConfigResult<IniDocument> IniDocument::load(const std::filesystem::path& file) {
+IniResult<IniDocument> IniDocument::load(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in)
-    return fail(ConfigError::Unreadable, strprintf("%s: cannot open the configuration file", file.c_str()));
+    return fail(IniError::Unreadable, strprintf("%s: cannot open the configuration file", file.c_str()));
   std::ostringstream ss;
   ss << in.rdbuf();
-  if (in.bad()) return fail(ConfigError::Unreadable, strprintf("%s: read error", file.c_str()));
+  if (in.bad()) return fail(IniError::Unreadable, strprintf("%s: read error", file.c_str()));
   return parse(ss.str(), file.string());
 }
 
-ConfigStatus IniDocument::reindex() {
+IniStatus IniDocument::reindex() {
   entries_.clear();
   std::string section;
   for (size_t i = 0; i < lines_.size(); ++i) {
     const int line = int(i) + 1;
     const std::string& raw = lines_[i];
     if (raw.size() > kMaxLine)
-      return fail(ConfigError::Syntax, strprintf("%s:%d: line longer than %zu characters", file_.c_str(), line, kMaxLine));
+      return fail(IniError::Syntax, strprintf("%s:%d: line longer than %zu characters", file_.c_str(), line, kMaxLine));
     const std::string_view s = trim(strip_comment(raw));
     if (s.empty()) continue;
     if (s.front() == '[') {
       if (s.back() != ']' || !is_name(trim(s.substr(1, s.size() - 2))))
-        return fail(ConfigError::Syntax,
+        return fail(IniError::Syntax,
                     strprintf("%s:%d: bad section header '%.*s' (expected [name], name of a-z 0-9 _)",
                               file_.c_str(), line, int(s.size()), s.data()));
       section = std::string(trim(s.substr(1, s.size() - 2)));
@@ -79,14 +79,14 @@ ConfigStatus IniDocument::reindex() {
     }
     const size_t eq = s.find('=');
     if (eq == std::string_view::npos)
-      return fail(ConfigError::Syntax, strprintf("%s:%d: expected 'key = value', got '%.*s'", file_.c_str(), line,
+      return fail(IniError::Syntax, strprintf("%s:%d: expected 'key = value', got '%.*s'", file_.c_str(), line,
                                                  int(s.size()), s.data()));
     const std::string_view key = trim(s.substr(0, eq));
     if (!is_name(key))
-      return fail(ConfigError::Syntax, strprintf("%s:%d: bad key '%.*s' (a-z 0-9 _ only)", file_.c_str(), line,
+      return fail(IniError::Syntax, strprintf("%s:%d: bad key '%.*s' (a-z 0-9 _ only)", file_.c_str(), line,
                                                  int(key.size()), key.data()));
     if (section.empty())
-      return fail(ConfigError::Syntax, strprintf("%s:%d: key '%.*s' before any [section]", file_.c_str(), line,
+      return fail(IniError::Syntax, strprintf("%s:%d: key '%.*s' before any [section]", file_.c_str(), line,
                                                  int(key.size()), key.data()));
     entries_.push_back(Entry{section, std::string(key), std::string(trim(s.substr(eq + 1))), line});
   }

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/config/config_error.hpp"
+#include "core/config/ini_error.hpp"
 
 namespace core::config {
 
@@ -29,8 +29,8 @@ class IniDocument {
   static constexpr size_t kMaxLine = 512;
 
   // Syntax errors name the file and the line.
-  static ConfigResult<IniDocument> parse(std::string_view text, std::string file_name);
-  static ConfigResult<IniDocument> load(const std::filesystem::path& file);
+  static IniResult<IniDocument> parse(std::string_view text, std::string file_name);
+  static IniResult<IniDocument> load(const std::filesystem::path& file);
 
   const std::string& file() const { return file_; }
   const std::vector<Entry>& entries() const { return entries_; }
@@ -44,7 +44,7 @@ class IniDocument {
   std::string text() const;
 
  private:
-  ConfigStatus reindex();
+  IniStatus reindex();
 
   std::string file_;
   std::vector<std::string> lines_;

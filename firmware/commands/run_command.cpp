@@ -29,6 +29,7 @@
 #include "firmware/console/console_server.hpp"
 #include "firmware/console/pin_file.hpp"
 #include "firmware/console/pin_store.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/linux/linux_board.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/uplink/outbox.hpp"
@@ -126,7 +127,7 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
     return error(st.message());
 
   // The board's devices.
-  auto made = (*maker)(cfg, data);
+  auto made = (*maker)(firmware::config::board_settings(cfg), data);
   if (!made) return error(made.message());
   board::common::Board& wiring = **made;
   if (notifier.watchdog_enabled()) wiring.add_service_watchdog(&notifier);

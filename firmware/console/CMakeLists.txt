@@ -1,1 +1,1 @@
-rgbdmon_module(firmware_console DEPS core_config core_console firmware_storage ${RGBDMON_MBEDCRYPTO})
+rgbdmon_module(firmware_console DEPS firmware_config core_console firmware_storage ${RGBDMON_MBEDCRYPTO})

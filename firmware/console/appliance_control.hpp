@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
-#include "core/config/config.hpp"
+#include "firmware/config/config.hpp"
 
 namespace firmware::console {
 
@@ -74,7 +74,7 @@ class ApplianceControl {
   virtual std::vector<SelfTestItem> self_test() = 0;  // the devices' checks
   // Told after the console changed the reference epoch or the configuration.
   virtual void reference_changed(std::int64_t epoch_id) = 0;
-  virtual void config_changed(const core::config::Config& config) = 0;
+  virtual void config_changed(const firmware::config::Config& config) = 0;
 };
 
 }  // namespace firmware::console

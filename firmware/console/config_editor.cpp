@@ -1,30 +1,30 @@
 #include "firmware/console/config_editor.hpp"
 
 #include "core/common/strings.hpp"
-#include "core/config/config_loader.hpp"
+#include "firmware/config/config_loader.hpp"
 #include "firmware/storage/atomic_file.hpp"
 
 namespace firmware::console {
 
 using core::fail;
-using core::config::ConfigError;
+using firmware::config::ConfigError;
 
-core::config::ConfigResult<core::config::Config> ConfigEditor::build(const core::config::IniDocument& site) const {
+firmware::config::ConfigResult<firmware::config::Config> ConfigEditor::build(const core::config::IniDocument& site) const {
   const core::config::IniDocument* docs[] = {&board_, &site};
-  return core::config::build_config(
+  return firmware::config::build_config(
       std::span<const core::config::IniDocument* const>(has_board_ ? docs : docs + 1, has_board_ ? 2 : 1));
 }
 
-core::config::ConfigStatus ConfigEditor::load(const std::filesystem::path& board_file,
+firmware::config::ConfigStatus ConfigEditor::load(const std::filesystem::path& board_file,
                                               const std::filesystem::path& site_file) {
   has_board_ = !board_file.empty();
   if (has_board_) {
     auto b = core::config::IniDocument::load(board_file);
-    if (!b) return b.error();
+    if (!b) return firmware::config::from_ini(b.error());
     board_ = std::move(b.value());
   }
   auto s = core::config::IniDocument::load(site_file);
-  if (!s) return s.error();
+  if (!s) return firmware::config::from_ini(s.error());
   auto c = build(s.value());
   if (!c) return c.error();
   site_ = std::move(s.value());
@@ -33,7 +33,7 @@ core::config::ConfigStatus ConfigEditor::load(const std::filesystem::path& board
   return {};
 }
 
-core::config::ConfigStatus ConfigEditor::set(std::string_view key, std::string_view value) {
+firmware::config::ConfigStatus ConfigEditor::set(std::string_view key, std::string_view value) {
   const size_t dot = key.find('.');
   if (dot == std::string_view::npos)
     return fail(ConfigError::UnknownKey, core::strprintf("'%.*s' is not SECTION.KEY (see 'config show')",
@@ -41,7 +41,7 @@ core::config::ConfigStatus ConfigEditor::set(std::string_view key, std::string_v
   const std::string_view section = key.substr(0, dot), name = key.substr(dot + 1);
   if (value.find('#') != std::string_view::npos || value.find('\n') != std::string_view::npos)
     return fail(ConfigError::BadValue, "a value cannot contain '#' or a line break");
-  if (auto st = core::config::check_value(section, name, value); !st) return st;
+  if (auto st = firmware::config::check_value(section, name, value); !st) return st;
   core::config::IniDocument site = site_;
   site.set(section, name, value);
   auto c = build(site);

@@ -1,13 +1,13 @@
 #pragma once
 // The appliance's configuration as the console sees it: the board file and the site file
-// (core/config/config_loader.hpp), the validated Config, and `config set`, which changes
+// (firmware/config/config_loader.hpp), the validated Config, and `config set`, which changes
 // one key of the site file, re-validates the whole configuration and only then writes
 // the site file (atomically, comments kept). On any error nothing changes.
 #include <filesystem>
 #include <string_view>
 
-#include "core/config/config.hpp"
-#include "core/config/config_error.hpp"
+#include "firmware/config/config.hpp"
+#include "firmware/config/config_error.hpp"
 #include "core/config/ini_document.hpp"
 
 namespace firmware::console {
@@ -15,21 +15,21 @@ namespace firmware::console {
 class ConfigEditor {
  public:
   // board_file may be empty (the site file then holds everything).
-  core::config::ConfigStatus load(const std::filesystem::path& board_file, const std::filesystem::path& site_file);
+  firmware::config::ConfigStatus load(const std::filesystem::path& board_file, const std::filesystem::path& site_file);
 
-  const core::config::Config& config() const { return config_; }
+  const firmware::config::Config& config() const { return config_; }
   const std::filesystem::path& site_file() const { return site_path_; }
 
   // key is "section.key" as printed by `config show`.
-  core::config::ConfigStatus set(std::string_view key, std::string_view value);
+  firmware::config::ConfigStatus set(std::string_view key, std::string_view value);
 
  private:
-  core::config::ConfigResult<core::config::Config> build(const core::config::IniDocument& site) const;
+  firmware::config::ConfigResult<firmware::config::Config> build(const core::config::IniDocument& site) const;
 
   std::filesystem::path site_path_;
   bool has_board_ = false;
   core::config::IniDocument board_, site_;
-  core::config::Config config_;
+  firmware::config::Config config_;
 };
 
 }  // namespace firmware::console

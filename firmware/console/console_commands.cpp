@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "core/common/strings.hpp"
-#include "core/config/config_loader.hpp"
+#include "firmware/config/config_loader.hpp"
 #include "firmware/console/console_session.hpp"
 
 namespace firmware::console {
@@ -170,7 +170,7 @@ void ConsoleSession::station_check(const Tokens&, TextOut& o) {
 void ConsoleSession::config_show(const Tokens& a, TextOut& o) {
   const std::string prefix = a.size() == 1 ? std::string(a[0]) + "." : "";
   bool any = false;
-  for (const auto& l : core::config::render_config(s_.config.config()))
+  for (const auto& l : firmware::config::render_config(s_.config.config()))
     if (l.compare(0, prefix.size(), prefix) == 0) {
       o.line(l);
       any = true;

@@ -1,7 +1,7 @@
 #include "firmware/console/console_session.hpp"
 
 #include "core/common/strings.hpp"
-#include "core/config/config_schema.hpp"
+#include "firmware/config/config_schema.hpp"
 
 namespace firmware::console {
 
@@ -17,7 +17,7 @@ ConsoleSession::ConsoleSession(ConsoleServices& services)
   // Tab completes the commands, `help CMD`, the keys of `config set` and the sections of
   // `config show`, all from their tables (the command table, the config schema).
   std::vector<std::string> phrases = table_.phrases();
-  for (const auto& f : core::config::schema()) {
+  for (const auto& f : firmware::config::schema()) {
     phrases.push_back(std::string("config set ") + f.section + "." + f.key);
     phrases.push_back(std::string("config show ") + f.section);
   }

@@ -23,7 +23,7 @@ class OfflineControl final : public ApplianceControl {
   core::Result<StationCheckReport, ControlError> check_station() override;
   std::vector<SelfTestItem> self_test() override;
   void reference_changed(std::int64_t) override {}
-  void config_changed(const core::config::Config&) override {}
+  void config_changed(const firmware::config::Config&) override {}
 
  private:
   std::string next_wake() const { return next_wake_ ? next_wake_() : std::string(); }

@@ -2,7 +2,7 @@
 
 namespace firmware::cycle {
 
-CycleSettings cycle_settings(const core::config::Config& config) {
+CycleSettings cycle_settings(const firmware::config::Config& config) {
   using ms = std::chrono::milliseconds;
   const auto& c = config.cycle;
   CycleSettings s;

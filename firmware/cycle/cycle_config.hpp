@@ -4,7 +4,7 @@
 // cycle_settings(); the defaults here are those of the schema.
 #include <chrono>
 
-#include "core/config/config.hpp"
+#include "firmware/config/config.hpp"
 #include "firmware/cycle/cycle_state.hpp"
 
 namespace firmware::cycle {
@@ -37,6 +37,6 @@ struct CycleSettings {
 };
 
 // The settings with the timeouts of the configuration's [cycle] section.
-CycleSettings cycle_settings(const core::config::Config& config);
+CycleSettings cycle_settings(const firmware::config::Config& config);
 
 }  // namespace firmware::cycle

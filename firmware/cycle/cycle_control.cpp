@@ -108,7 +108,7 @@ void CycleControl::reference_changed(std::int64_t epoch_id) {
   }
 }
 
-void CycleControl::config_changed(const core::config::Config& config) {
+void CycleControl::config_changed(const firmware::config::Config& config) {
   auto& cfg = c_.config;
   cfg.schedule_interval_s = config.schedule_interval_s;
   cfg.station_tolerance_mm = config.station_tolerance_mm;

@@ -36,7 +36,7 @@ class CycleControl final : public console::ApplianceControl {
   core::Result<console::StationCheckReport, console::ControlError> check_station() override;
   std::vector<console::SelfTestItem> self_test() override;
   void reference_changed(std::int64_t epoch_id) override;
-  void config_changed(const core::config::Config& config) override;
+  void config_changed(const firmware::config::Config& config) override;
 
  private:
   StepStatus idle() const;  // Busy while an epoch runs

@@ -12,7 +12,7 @@ using core::fail;
 using storage::EpochStatus;
 using storage::EventLevel;
 
-EpochCycle::EpochCycle(const core::config::Config& config, CycleDevices devices, storage::Storage& db,
+EpochCycle::EpochCycle(const firmware::config::Config& config, CycleDevices devices, storage::Storage& db,
                        storage::RawRing& ring, const std::filesystem::path& data_dir, CycleSettings timeouts)
     : c_(config, std::move(devices), db, ring, data_dir, timeouts) {}
 

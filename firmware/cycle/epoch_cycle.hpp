@@ -41,7 +41,7 @@
 #include <vector>
 
 #include "core/common/result.hpp"
-#include "core/config/config.hpp"
+#include "firmware/config/config.hpp"
 #include "firmware/cycle/acquire_step.hpp"
 #include "firmware/cycle/alarm_step.hpp"
 #include "firmware/cycle/bundle_loader.hpp"
@@ -76,7 +76,7 @@ enum class CycleError {
 
 class EpochCycle final : private StepRunner {
  public:
-  EpochCycle(const core::config::Config& config, CycleDevices devices, storage::Storage& db,
+  EpochCycle(const firmware::config::Config& config, CycleDevices devices, storage::Storage& db,
              storage::RawRing& ring, const std::filesystem::path& data_dir, CycleSettings timeouts = {});
   ~EpochCycle();
 
@@ -126,7 +126,7 @@ class EpochCycle final : private StepRunner {
   auto check_station() { return control_.check_station(); }
   auto self_test() { return control_.self_test(); }
   void reference_changed(std::int64_t epoch_id) { control_.reference_changed(epoch_id); }
-  void config_changed(const core::config::Config& config) { control_.config_changed(config); }
+  void config_changed(const firmware::config::Config& config) { control_.config_changed(config); }
 
  private:
   // StepRunner: runs the step of s (with the between-steps hook and the watchdog first, the

@@ -7,7 +7,7 @@
 
 namespace firmware::cycle {
 
-StepContext::StepContext(const core::config::Config& cfg, CycleDevices devices, storage::Storage& database,
+StepContext::StepContext(const firmware::config::Config& cfg, CycleDevices devices, storage::Storage& database,
                          storage::RawRing& raw_ring, const std::filesystem::path& data, CycleSettings s)
     : config(cfg), dev(std::move(devices)), db(database), ring(raw_ring), data_dir(data), settings(s) {}
 

@@ -18,7 +18,7 @@
 
 #include "core/common/deadline.hpp"
 #include "core/common/path_buffer.hpp"
-#include "core/config/config.hpp"
+#include "firmware/config/config.hpp"
 #include "core/io/epoch_meta_reader.hpp"
 #include "core/io/point_cloud.hpp"
 #include "core/pipeline/epoch_processor.hpp"
@@ -40,7 +40,7 @@ namespace firmware::cycle {
 using StepStatus = core::Status<console::ControlError>;
 
 struct StepContext {
-  StepContext(const core::config::Config& config, CycleDevices devices, storage::Storage& db, storage::RawRing& ring,
+  StepContext(const firmware::config::Config& config, CycleDevices devices, storage::Storage& db, storage::RawRing& ring,
               const std::filesystem::path& data_dir, CycleSettings settings);
 
   // Reserves this epoch's buffers from [capacities] (checked by the caller).
@@ -66,7 +66,7 @@ struct StepContext {
   static constexpr const char* kCancelled = "cancelled";
 
   // Fixed at start-up (config_changed() updates the schedule, station and alarm settings).
-  core::config::Config config;
+  firmware::config::Config config;
   CycleDevices dev;
   storage::Storage& db;
   storage::RawRing& ring;

@@ -6,7 +6,7 @@ namespace hal::lvdt {
 
 using device::DeviceError;
 
-core::Result<serial::SerialConfig, DeviceError> lvdt_serial_config(const core::config::LvdtConfig& c) {
+core::Result<serial::SerialConfig, DeviceError> lvdt_serial_config(const LvdtSettings& c) {
   serial::SerialConfig s;
   s.path = c.path;
   s.baud = int(c.baud);
@@ -15,7 +15,7 @@ core::Result<serial::SerialConfig, DeviceError> lvdt_serial_config(const core::c
   return s;
 }
 
-core::Result<ModbusLvdtConfig, DeviceError> modbus_channel_config(const core::config::LvdtChannelConfig& c,
+core::Result<ModbusLvdtConfig, DeviceError> modbus_channel_config(const ChannelSettings& c,
                                                                   std::chrono::milliseconds timeout) {
   ModbusLvdtConfig m;
   m.slave = uint8_t(c.address);

@@ -1,12 +1,12 @@
 #pragma once
-// From the validated [lvdt] configuration (core/config: the keys and channel lines of
+// From the validated [lvdt] settings (lvdt_settings.hpp: the keys and channel lines of
 // docs/config.md) to the settings of the serial line and of each channel's driver.
 // The values are checked by the configuration loader; a name these functions do not know
 // (a schema changed without them) is BadConfig naming the key.
 #include <chrono>
 
 #include "core/common/result.hpp"
-#include "core/config/config.hpp"
+#include "hal/lvdt/lvdt_settings.hpp"
 #include "hal/device/device_error.hpp"
 #include "hal/lvdt/modbus_lvdt.hpp"
 #include "hal/serial/serial_port.hpp"
@@ -14,9 +14,9 @@
 namespace hal::lvdt {
 
 // The [lvdt] path, baud and framing.
-core::Result<serial::SerialConfig, device::DeviceError> lvdt_serial_config(const core::config::LvdtConfig& c);
+core::Result<serial::SerialConfig, device::DeviceError> lvdt_serial_config(const LvdtSettings& c);
 // One channel's Modbus settings; timeout = [cycle] lvdt_ms.
-core::Result<ModbusLvdtConfig, device::DeviceError> modbus_channel_config(const core::config::LvdtChannelConfig& c,
+core::Result<ModbusLvdtConfig, device::DeviceError> modbus_channel_config(const ChannelSettings& c,
                                                                           std::chrono::milliseconds timeout);
 
 }  // namespace hal::lvdt

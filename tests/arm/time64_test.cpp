@@ -19,6 +19,7 @@
 #include "core/io/mapped_file.hpp"
 #include "core/wire/record_codec.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/hal/common/temp_dir.hpp"
@@ -62,7 +63,7 @@ TEST(Time64, EpochCycleStampsEpochsAfter2038) {
   ASSERT_TRUE(tmp.ok());
   const fs::path data = tmp.file("data");
   fs::create_directories(data);
-  const core::config::Config cfg = rgbdmon_test::small_sim_config("y2038");
+  const firmware::config::Config cfg = rgbdmon_test::small_sim_config("y2038");
   storage::Storage db;
   storage::RawRing ring;
   ASSERT_TRUE(db.open(data / "rgbdmon.db"));
@@ -71,7 +72,7 @@ TEST(Time64, EpochCycleStampsEpochsAfter2038) {
   opt.scan_points = 40000;
   opt.reply_timeout = std::chrono::milliseconds(200);
   opt.retries = 0;
-  board::sim::SimBoard board(cfg, data, opt);
+  board::sim::SimBoard board(firmware::config::board_settings(cfg), data, opt);
   auto bs = board.start();
   ASSERT_TRUE(bs) << bs.message();
   cycle::CycleSettings settings;

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/config/config_loader.hpp"
+#include "firmware/config/config_loader.hpp"
 #include "core/config/ini_document.hpp"
 
 namespace {
@@ -45,7 +45,7 @@ void check_rewrite(const IniDocument& doc) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace core::config;
+  using namespace firmware::config;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   auto site = IniDocument::parse(text, "fuzz.conf");
   if (!site) {

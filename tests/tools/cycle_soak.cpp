@@ -17,6 +17,7 @@
 
 #include "firmware/console/config_editor.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "tests/bench/alloc_counter.hpp"
 
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
 
   console::ConfigEditor editor;
   if (auto st = editor.load(board_file, site); !st) return std::fprintf(stderr, "cycle_soak: %s\n", st.message().c_str()), 1;
-  core::config::Config cfg = editor.config();
+  firmware::config::Config cfg = editor.config();
   if (width > 0 && height > 0) {
     cfg.capacities.image_width = width;
     cfg.capacities.image_height = height;
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
   storage::RawRing ring;
   if (auto st = ring.open(data / "raw", std::uint64_t(cfg.raw_quota_mb) << 20, size_t(cfg.raw_quota_mb) + 16); !st)
     return std::fprintf(stderr, "cycle_soak: %s\n", st.message().c_str()), 1;
-  board::sim::SimBoard board(cfg, data, opt);
+  board::sim::SimBoard board(firmware::config::board_settings(cfg), data, opt);
   if (auto st = board.start(); !st) return std::fprintf(stderr, "cycle_soak: %s\n", st.message().c_str()), 1;
   cycle::EpochCycle cyc(cfg, board.devices(), db, ring, data);
   if (auto st = cyc.start(); !st) return std::fprintf(stderr, "cycle_soak: %s\n", st.message().c_str()), 1;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/linux/linux_board.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/geocom/sim/sim_geocom_device.hpp"
@@ -46,8 +47,8 @@ LinuxBoard::LineOpener sim_lines(hal::simdev::SimGpioChip& chip) {
   };
 }
 
-core::config::Config board_config(const fs::path& dir) {
-  core::config::Config c;
+firmware::config::Config board_config(const fs::path& dir) {
+  firmware::config::Config c;
   c.appliance_id = "board-test";
   c.schedule_interval_s = 3600;
   c.raw_quota_mb = 64;
@@ -88,12 +89,12 @@ void export_epoch(const fs::path& to) {
 struct Devices {
   hal::geocom::sim::SimGeoComDevice geocom;
   hal::lvdt::SimModbusLvdt lvdt;
-  Devices(const fs::path& dir, const core::config::Config& c)
+  Devices(const fs::path& dir, const firmware::config::Config& c)
       : geocom((dir / "geocom").string(), scene(c)), lvdt((dir / "lvdt").string(), hal::lvdt::SimLvdtConfig{}) {
     EXPECT_TRUE(geocom.start());
     EXPECT_TRUE(lvdt.start());
   }
-  static hal::geocom::sim::SimGeoComScene scene(const core::config::Config& c) {
+  static hal::geocom::sim::SimGeoComScene scene(const firmware::config::Config& c) {
     hal::geocom::sim::SimGeoComScene s;
     s.station = {0, 0, 0, 0};
     for (const auto& cp : c.control_points) s.targets.push_back({cp.x, cp.y, cp.h});
@@ -111,7 +112,7 @@ TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
   sim.lvdt.state().set(2.5);
 
   hal::simdev::SimGpioChip chip({"INSTR_PWR"});
-  LinuxBoard board(cfg, data, sim_lines(chip));
+  LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(chip));
   auto st = board.start();
   ASSERT_TRUE(st) << st.message();
   auto dev = board.devices();
@@ -222,7 +223,7 @@ TEST(LinuxBoard, WiresEveryLvdtChannelOnOneLine) {
 
   hal::simdev::SimGpioChip chip({"INSTR_PWR"});
   {
-    LinuxBoard board(cfg, data, sim_lines(chip));
+    LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(chip));
     auto st = board.start();
     ASSERT_TRUE(st) << st.message();
     auto dev = board.devices();
@@ -237,7 +238,7 @@ TEST(LinuxBoard, WiresEveryLvdtChannelOnOneLine) {
   }
 
   cfg.lvdt.protocol = "ascii";
-  LinuxBoard ascii(cfg, data, sim_lines(chip));
+  LinuxBoard ascii(firmware::config::board_settings(cfg), data, sim_lines(chip));
   auto refused = ascii.start();
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.message().find("[lvdt] channel: protocol = ascii reads one gauge per line, 3 channels"),
@@ -262,7 +263,7 @@ TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
   {
     hal::simdev::SimGpioChip sim_chip({"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"});
     auto* chip = &sim_chip;
-    LinuxBoard board(cfg, data, sim_lines(sim_chip));
+    LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(sim_chip));
     // systemd's watchdog (WatchdogSec=30) beside the board's: kicked wherever the board's is.
     rgbdmon_test::NotifyListener systemd(true);
     hal::systemd::SdNotifier service;
@@ -340,7 +341,7 @@ TEST(LinuxBoard, MissingDevicesAreNamed) {
   fs::create_directories(dir / "import");
   auto cfg = board_config(dir);
   {  // no instrument at the path
-    LinuxBoard board(cfg, data);
+    LinuxBoard board(firmware::config::board_settings(cfg), data);
     auto st = board.start();
     ASSERT_FALSE(st);
     EXPECT_EQ(st.message().rfind("instrument: ", 0), 0u) << st.message();
@@ -349,7 +350,7 @@ TEST(LinuxBoard, MissingDevicesAreNamed) {
   Devices sim(dir, cfg);
   {  // a GPIO chip that is not there
     cfg.gpio.chip = "rgbdmon-no-such-chip";
-    LinuxBoard board(cfg, data);
+    LinuxBoard board(firmware::config::board_settings(cfg), data);
     auto st = board.start();
     ASSERT_FALSE(st);
     EXPECT_EQ(st.message().rfind("gpio instrument_power: ", 0), 0u) << st.message();
@@ -358,13 +359,13 @@ TEST(LinuxBoard, MissingDevicesAreNamed) {
   {  // bundle import from a directory that is not mounted; all GPIO lines absent
     cfg.instrument = {"bundle", (dir / "usb-stick").string(), 115200, ""};
     cfg.gpio = {"gpiochip0", "none", "none", "none", "none", "none"};
-    LinuxBoard board(cfg, data);
+    LinuxBoard board(firmware::config::board_settings(cfg), data);
     auto st = board.start();
     ASSERT_FALSE(st);
     EXPECT_NE(st.message().find((dir / "usb-stick").string() + ": import directory does not exist"), std::string::npos)
         << st.message();
     fs::create_directories(dir / "usb-stick");
-    LinuxBoard again(cfg, data);
+    LinuxBoard again(firmware::config::board_settings(cfg), data);
     ASSERT_TRUE(again.start());
     auto dev = again.devices();
     EXPECT_FALSE(dev.instrument->capabilities().motorized);
@@ -375,7 +376,7 @@ TEST(LinuxBoard, MissingDevicesAreNamed) {
   }
   {  // a watchdog device that is not there
     cfg.watchdog = {(dir / "watchdog").string(), 30};
-    LinuxBoard board(cfg, data);
+    LinuxBoard board(firmware::config::board_settings(cfg), data);
     auto st = board.start();
     ASSERT_FALSE(st);
     EXPECT_EQ(st.message().rfind("watchdog " + (dir / "watchdog").string() + ": open: ", 0), 0u) << st.message();
@@ -387,12 +388,12 @@ TEST(LinuxBoard, RefusesTheSimulatedChip) {
   const fs::path dir = tmp.file("dev"), data = tmp.file("data");
   auto cfg = board_config(dir);
   cfg.gpio.chip = "sim";
-  LinuxBoard board(cfg, data);
+  LinuxBoard board(firmware::config::board_settings(cfg), data);
   auto st = board.start();
   ASSERT_FALSE(st);
   EXPECT_EQ(st.code(), hal::device::DeviceError::BadConfig);
   EXPECT_NE(st.message().find("rgbdmon-sim run --board sim"), std::string::npos) << st.message();
-  auto made = LinuxBoard::maker()(cfg, data);
+  auto made = LinuxBoard::maker()(firmware::config::board_settings(cfg), data);
   ASSERT_FALSE(made);
   EXPECT_NE(made.message().find("no simulator"), std::string::npos) << made.message();
 }

@@ -50,7 +50,7 @@ class FakeControl final : public ApplianceControl {
   }
   std::vector<SelfTestItem> self_test() override { return {{"lvdt", true, "2 probes"}, {"gpio", false, "no chip"}}; }
   void reference_changed(std::int64_t id) override { reference = id; }
-  void config_changed(const core::config::Config&) override { ++config_changes; }
+  void config_changed(const firmware::config::Config&) override { ++config_changes; }
 };
 
 const char* kSite = R"(# site file of the console test

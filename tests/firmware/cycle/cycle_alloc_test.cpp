@@ -17,6 +17,7 @@
 #include <filesystem>
 
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "tests/bench/alloc_counter.hpp"
 #include "tests/hal/common/temp_dir.hpp"
@@ -38,7 +39,7 @@ TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
   rgbdmon_test::TempDir tmp;
   const fs::path data = tmp.file("data");
   fs::create_directories(data);
-  core::config::Config c;
+  firmware::config::Config c;
   c.schedule_interval_s = 3600;
   c.station_tolerance_mm = 3.0;
   c.control_points = {{"CP1", 10.0, 25.0, 1.5}};
@@ -60,7 +61,7 @@ TEST(EpochCycleHeap, NoOwnAllocationPerEpochAfterWarmUp) {
   opt.loads_mm = {0, 1, 1, 1, 1, 1};  // below the alarm limit: no re-measurement
   opt.scan_points = 40000;
   opt.import_settle = std::chrono::milliseconds(0);  // two looks per epoch: the same count each epoch
-  board::sim::SimBoard board(c, data, opt);
+  board::sim::SimBoard board(firmware::config::board_settings(c), data, opt);
   ASSERT_TRUE(board.start());
   cycle::CycleSettings s;
   s.power_settle = std::chrono::milliseconds(10);

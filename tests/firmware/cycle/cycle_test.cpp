@@ -7,6 +7,7 @@
 
 #include "core/wire/record_codec.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "hal/geocom/codec/geocom_rpc.hpp"
 #include "firmware/uplink/outbox.hpp"
@@ -20,13 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace firmware;
 
-core::config::Config small_config() { return rgbdmon_test::small_sim_config("test"); }
+firmware::config::Config small_config() { return rgbdmon_test::small_sim_config("test"); }
 
 // Board, storage and cycle in one temporary data directory.
 struct Rig {
   rgbdmon_test::TempDir tmp;
   fs::path data;
-  core::config::Config cfg = small_config();
+  firmware::config::Config cfg = small_config();
   storage::Storage db;
   storage::RawRing ring;
   std::unique_ptr<board::sim::SimBoard> board;
@@ -40,7 +41,7 @@ struct Rig {
     opt.scan_points = 40000;
     opt.reply_timeout = std::chrono::milliseconds(200);
     opt.retries = 0;
-    board = std::make_unique<board::sim::SimBoard>(cfg, data, opt);
+    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data, opt);
     auto st = board->start();
     EXPECT_TRUE(st) << (st ? "" : st.message());
     cycle::CycleSettings s;
@@ -183,7 +184,7 @@ TEST(EpochCycle, ResultsAreQueuedInTheOutboxWhileTheLinkIsDown) {
   board::sim::SimBoardOptions opt;
   opt.loads_mm = {0, 2};
   opt.scan_points = 40000;
-  board::sim::SimBoard board(cfg, data, opt);
+  board::sim::SimBoard board(firmware::config::board_settings(cfg), data, opt);
   ASSERT_TRUE(board.start());
   NoBroker channel;
   uplink::Outbox outbox;
@@ -231,7 +232,7 @@ TEST(EpochCycle, EveryLvdtChannelIsRecordedAndAFaultyChannelIsAWarning) {
   board::sim::SimBoardOptions opt;
   opt.loads_mm = {0, 2, 4};
   opt.scan_points = 40000;
-  board::sim::SimBoard board(cfg, data, opt);
+  board::sim::SimBoard board(firmware::config::board_settings(cfg), data, opt);
   ASSERT_TRUE(board.start());
   NoBroker channel;
   uplink::Outbox outbox;

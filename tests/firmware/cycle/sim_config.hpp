@@ -4,12 +4,12 @@
 // simulated instrument, Modbus LVDT and GPIO chip.
 #include <string>
 
-#include "core/config/config.hpp"
+#include "firmware/config/config.hpp"
 
 namespace rgbdmon_test {
 
-inline core::config::Config small_sim_config(const std::string& appliance_id) {
-  core::config::Config c;
+inline firmware::config::Config small_sim_config(const std::string& appliance_id) {
+  firmware::config::Config c;
   c.appliance_id = appliance_id;
   c.schedule_interval_s = 3600;
   c.raw_quota_mb = 64;

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/firmware/cycle/stored_events.hpp"
@@ -48,7 +49,7 @@ cycle::CycleSettings settings() {
 struct Rig {
   rgbdmon_test::TempDir tmp;
   fs::path data;
-  core::config::Config cfg = rgbdmon_test::small_sim_config("limits");
+  firmware::config::Config cfg = rgbdmon_test::small_sim_config("limits");
   storage::Storage db;
   storage::RawRing ring;
   JumpingClock clock;
@@ -66,7 +67,7 @@ struct Rig {
     opt.scan_points = 40000;
     opt.reply_timeout = 200ms;
     opt.retries = 0;
-    board = std::make_unique<board::sim::SimBoard>(cfg, data, opt);
+    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data, opt);
     auto st = board->start();
     EXPECT_TRUE(st) << (st ? "" : st.message());
     auto devices = board->devices();

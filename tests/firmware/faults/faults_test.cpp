@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
@@ -33,7 +34,7 @@ constexpr std::int64_t kTimeBase = 1796000000;  // 2026-11-29, the appliance's w
 
 // These trials are about the whole-bundle export (an export cut short, a scan truncated);
 // the faults of the image download over FTR are in tests/firmware/cycle and tests/hal/geocom.
-core::config::Config small_config() {
+firmware::config::Config small_config() {
   auto c = rgbdmon_test::small_sim_config("faults");
   c.instrument.image = "export";
   return c;
@@ -113,7 +114,7 @@ struct RigOptions {
 // restarts of the appliance.
 struct Rig {
   fs::path data;
-  core::config::Config cfg = small_config();
+  firmware::config::Config cfg = small_config();
   storage::Storage db;
   storage::RawRing ring;
   std::unique_ptr<board::sim::SimBoard> board;
@@ -130,7 +131,7 @@ struct Rig {
     bo.scan_points = 40000;
     bo.reply_timeout = 200ms;
     bo.retries = o.geocom_retries;
-    board = std::make_unique<board::sim::SimBoard>(cfg, data, bo);
+    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data, bo);
     auto st = board->start();
     EXPECT_TRUE(st) << (st ? "" : st.message());
     station = std::make_unique<HookedStation>(board->station());

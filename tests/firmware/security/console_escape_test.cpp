@@ -32,7 +32,7 @@ class NullControl final : public ApplianceControl {
   core::Result<StationCheckReport, ControlError> check_station() override { return StationCheckReport{}; }
   std::vector<SelfTestItem> self_test() override { return {}; }
   void reference_changed(std::int64_t) override {}
-  void config_changed(const core::config::Config&) override {}
+  void config_changed(const firmware::config::Config&) override {}
 };
 
 const char* kSite = R"([appliance]

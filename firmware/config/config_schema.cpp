@@ -1,10 +1,12 @@
-#include "core/config/config_schema.hpp"
+#include "firmware/config/config_schema.hpp"
 
 #include <cmath>
 
 #include "core/common/strings.hpp"
 
-namespace core::config {
+namespace firmware::config {
+
+using core::strprintf;
 
 namespace {
 
@@ -123,4 +125,4 @@ std::string format_value(const FieldSpec& f, const Config& c) {
   return (*std::get_if<std::string& (*)(Config&)>(&f.target))(m);
 }
 
-}  // namespace core::config
+}  // namespace firmware::config

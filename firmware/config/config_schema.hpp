@@ -7,9 +7,9 @@
 #include <string_view>
 #include <variant>
 
-#include "core/config/config.hpp"
+#include "firmware/config/config.hpp"
 
-namespace core::config {
+namespace firmware::config {
 
 enum class FieldKind {
   Integer,  // min..max, or one of `choices` when given ("9600|19200")
@@ -49,4 +49,4 @@ std::string allowed(const FieldSpec& f);
 // The field's value in c as it would be written in the file.
 std::string format_value(const FieldSpec& f, const Config& c);
 
-}  // namespace core::config
+}  // namespace firmware::config

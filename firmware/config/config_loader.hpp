@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "core/config/config.hpp"
-#include "core/config/config_error.hpp"
 #include "core/config/ini_document.hpp"
+#include "firmware/config/config.hpp"
+#include "firmware/config/config_error.hpp"
 
-namespace core::config {
+namespace firmware::config {
+
+using core::config::IniDocument;  // the INI syntax is core's; the schema is this module's
 
 ConfigResult<Config> build_config(std::span<const IniDocument* const> docs);
 ConfigResult<Config> load_config(std::span<const std::filesystem::path> files);
@@ -24,4 +26,4 @@ ConfigStatus check_value(std::string_view section, std::string_view key, std::st
 // "section.key = value" for every field and then every control point, in schema order.
 std::vector<std::string> render_config(const Config& c);
 
-}  // namespace core::config
+}  // namespace firmware::config

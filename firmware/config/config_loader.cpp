@@ -1,13 +1,16 @@
-#include "core/config/config_loader.hpp"
+#include "firmware/config/config_loader.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
 #include "core/common/strings.hpp"
-#include "core/config/config_schema.hpp"
+#include "firmware/config/config_schema.hpp"
 
-namespace core::config {
+namespace firmware::config {
+
+using core::fail;
+using core::strprintf;
 
 namespace {
 
@@ -196,8 +199,8 @@ ConfigStatus parse_lvdt_channel(const IniDocument& d, const IniDocument::Entry& 
     return bad(ConfigError::BadValue, "'" + id + "' is not a channel id");
   for (const auto& ch : c.lvdt.channels)
     if (ch.id == id) return bad(ConfigError::BadValue, "duplicate channel id " + id);
-  if (c.lvdt.channels.size() >= kMaxLvdtChannels)
-    return bad(ConfigError::OutOfRange, strprintf("more than %zu channels", kMaxLvdtChannels));
+  if (c.lvdt.channels.size() >= hal::lvdt::kMaxChannels)
+    return bad(ConfigError::OutOfRange, strprintf("more than %zu channels", hal::lvdt::kMaxChannels));
   Config tmp;
   tmp.lvdt = c.lvdt;  // the [lvdt] keys are the defaults
   for (size_t i = 1; i < parts.size(); ++i) {
@@ -265,7 +268,7 @@ ConfigResult<Config> load_config(std::span<const std::filesystem::path> files) {
   docs.reserve(files.size());
   for (const auto& f : files) {
     auto d = IniDocument::load(f);
-    if (!d) return d.error();
+    if (!d) return from_ini(d.error());
     docs.push_back(std::move(d.value()));
   }
   std::vector<const IniDocument*> ptrs;
@@ -295,4 +298,4 @@ std::vector<std::string> render_config(const Config& c) {
   return out;
 }
 
-}  // namespace core::config
+}  // namespace firmware::config

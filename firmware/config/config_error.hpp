@@ -1,9 +1,10 @@
 #pragma once
-// Errors of the configuration module. Every message names the file, the line (when the
+// Errors of the appliance's configuration. Every message names the file, the line (when the
 // value came from one) and the field as "[section] key", plus what would be allowed.
 #include "core/common/result.hpp"
+#include "core/config/ini_error.hpp"
 
-namespace core::config {
+namespace firmware::config {
 
 enum class ConfigError {
   Unreadable,  // the file cannot be opened or read
@@ -19,4 +20,10 @@ template <class T>
 using ConfigResult = core::Result<T, ConfigError>;
 using ConfigStatus = core::Status<ConfigError>;
 
-}  // namespace core::config
+// An error of the INI syntax (core/config) as the configuration's, message unchanged.
+inline core::Error<ConfigError> from_ini(const core::Error<core::config::IniError>& e) {
+  return core::fail(e.code == core::config::IniError::Unreadable ? ConfigError::Unreadable : ConfigError::Syntax,
+                    e.message);
+}
+
+}  // namespace firmware::config

@@ -4,11 +4,11 @@
 #include <fstream>
 #include <string>
 
-#include "core/config/config_loader.hpp"
-#include "core/config/config_schema.hpp"
+#include "firmware/config/config_loader.hpp"
+#include "firmware/config/config_schema.hpp"
 #include "core/config/ini_document.hpp"
 
-using namespace core::config;
+using namespace firmware::config;
 
 namespace {
 
@@ -61,7 +61,7 @@ window = 22:00-04:00
 
 ConfigResult<Config> build(const std::string& text, const char* name = "site.conf") {
   auto d = IniDocument::parse(text, name);
-  if (!d) return d.error();
+  if (!d) return from_ini(d.error());
   const IniDocument* docs[] = {&d.value()};
   return build_config(docs);
 }
@@ -107,7 +107,7 @@ TEST(Ini, SyntaxErrorsNameFileAndLine) {
   for (const auto& c : cases) {
     auto d = IniDocument::parse(c.text, "f.conf");
     ASSERT_FALSE(d) << c.text;
-    EXPECT_EQ(d.code(), ConfigError::Syntax);
+    EXPECT_EQ(d.code(), core::config::IniError::Syntax);
     EXPECT_NE(d.message().find(c.expect), std::string::npos) << d.message();
   }
   auto longline = IniDocument::parse("[a]\nx = " + std::string(600, 'v') + "\n", "f.conf");
