@@ -17,7 +17,7 @@ namespace {
 
 using core::config::IniDocument;
 
-const IniDocument& board() {
+const IniDocument& board_file() {
   static const IniDocument doc = [] {
     auto d = IniDocument::load(RGBDMON_SOURCE_DIR "/board/sim/board.conf");
     if (!d) {
@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   check_rewrite(*site);
-  const IniDocument* docs[] = {&board(), &*site};
+  const IniDocument* docs[] = {&board_file(), &*site};
   auto config = build_config(docs);
   if (config) (void)render_config(*config);
   for (const auto& e : site->entries()) (void)check_value(e.section, e.key, e.value);
