@@ -25,7 +25,7 @@
 #include "hal/serial/termios_serial_port.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/geocom/sim/sim_geocom_device.hpp"
-#include "hal/simdev/sim_gpio.hpp"
+#include "hal/simline/sim_gpio.hpp"
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 
 namespace board::sim {
@@ -62,7 +62,7 @@ class SimBoard final : public board::common::Board {
 
   hal::geocom::sim::SimGeoComDevice& geocom() { return *geocom_; }
   hal::lvdt::SimModbusLvdt& lvdt_device() { return *lvdt_dev_; }
-  hal::simdev::SimGpioChip& gpio() { return chip_; }
+  hal::simline::SimGpioChip& gpio() { return chip_; }
   SimExportingStation& station() { return *station_; }
   hal::sim::Simulator& simulator() { return *sim_; }
   hal::clock::SimClock& schedule_clock() { return sim_clock_; }
@@ -77,7 +77,7 @@ class SimBoard final : public board::common::Board {
   std::unique_ptr<hal::sim::Simulator> sim_;
   std::unique_ptr<hal::geocom::sim::SimGeoComDevice> geocom_;
   std::unique_ptr<hal::lvdt::SimModbusLvdt> lvdt_dev_;
-  hal::simdev::SimGpioChip chip_;
+  hal::simline::SimGpioChip chip_;
   std::unique_ptr<hal::serial::TermiosSerialPort> geocom_port_, lvdt_port_;
   std::unique_ptr<hal::geocom::GeoComInstrument> instrument_;
   std::array<hal::lvdt::ModbusLvdtConfig, hal::lvdt::kMaxChannels> lvdt_config_{};
@@ -85,7 +85,7 @@ class SimBoard final : public board::common::Board {
   size_t lvdt_count_ = 0;
   std::unique_ptr<SimExportingStation> station_;
   std::unique_ptr<SimPowerLine> power_;
-  std::optional<hal::simdev::SimGpioLine> alarm_;
+  std::optional<hal::simline::SimGpioLine> alarm_;
   std::unique_ptr<hal::import::BundleImporter> importer_;
 };
 

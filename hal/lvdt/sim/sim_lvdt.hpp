@@ -32,11 +32,11 @@
 #include "hal/lvdt/displacement_sensor.hpp"
 #include "hal/lvdt/modbus_lvdt.hpp"
 #include "hal/serial/serial_port.hpp"
-#include "hal/simdev/sim_serial_device.hpp"
+#include "hal/simline/sim_serial_device.hpp"
 
 namespace hal::lvdt {
 
-using simdev::SimSerialDevice;
+using simline::SimSerialDevice;
 
 struct SimLvdtConfig {  // one channel
   int channel = 1;                   // ASCII only: <n> of "LVDT<n>"

@@ -24,7 +24,7 @@
 #include "board/linux/linux_board.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/geocom/sim/sim_geocom_device.hpp"
-#include "hal/simdev/sim_gpio.hpp"
+#include "hal/simline/sim_gpio.hpp"
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 #include "hal/systemd/sd_notifier.hpp"
 #include "tests/hal/common/notify_listener.hpp"
@@ -38,12 +38,12 @@ using namespace firmware;
 using board::linux::LinuxBoard;
 
 // The board's GPIO lines from a simulated chip instead of libgpiod.
-LinuxBoard::LineOpener sim_lines(hal::simdev::SimGpioChip& chip) {
+LinuxBoard::LineOpener sim_lines(hal::simline::SimGpioChip& chip) {
   return [&chip](const std::string& name,
                  hal::gpio::Direction d) -> core::Result<std::unique_ptr<hal::gpio::GpioLine>, hal::device::DeviceError> {
     auto l = chip.line(name, d);
     if (!l) return l.error();
-    return std::unique_ptr<hal::gpio::GpioLine>(std::make_unique<hal::simdev::SimGpioLine>(std::move(*l)));
+    return std::unique_ptr<hal::gpio::GpioLine>(std::make_unique<hal::simline::SimGpioLine>(std::move(*l)));
   };
 }
 
@@ -111,7 +111,7 @@ TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
   Devices sim(dir, cfg);
   sim.lvdt.state().set(2.5);
 
-  hal::simdev::SimGpioChip chip({"INSTR_PWR"});
+  hal::simline::SimGpioChip chip({"INSTR_PWR"});
   LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(chip));
   auto st = board.start();
   ASSERT_TRUE(st) << st.message();
@@ -221,7 +221,7 @@ TEST(LinuxBoard, WiresEveryLvdtChannelOnOneLine) {
   const double want[] = {1.25, -3.5, 2.75};
   for (size_t i = 0; i < 3; ++i) bus.state(i).set(want[i]);
 
-  hal::simdev::SimGpioChip chip({"INSTR_PWR"});
+  hal::simline::SimGpioChip chip({"INSTR_PWR"});
   {
     LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(chip));
     auto st = board.start();
@@ -261,7 +261,7 @@ TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
   Devices sim(dir, cfg);
   sim.lvdt.state().set(1.25);
   {
-    hal::simdev::SimGpioChip sim_chip({"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"});
+    hal::simline::SimGpioChip sim_chip({"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"});
     auto* chip = &sim_chip;
     LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(sim_chip));
     // systemd's watchdog (WatchdogSec=30) beside the board's: kicked wherever the board's is.
@@ -462,7 +462,7 @@ TEST(LinuxBoard, RunCommandExitsNonZeroWithOneLineNamingTheDevice) {
 }
 
 // The product carries no simulator: no symbol of the scene renderer (hal::sim), the
-// simulated devices (hal::simdev) or the sim board (board::sim); `simulate` and the sim
+// simulated devices (hal::simline) or the sim board (board::sim); `simulate` and the sim
 // board are rgbdmon-sim's.
 TEST(ProductBinary, CarriesNoSimulator) {
   auto [version, rc] = rgbdmon("--version");
@@ -470,7 +470,7 @@ TEST(ProductBinary, CarriesNoSimulator) {
   auto [syms, nm_rc] = shell("nm -C --defined-only " RGBDMON_BINARY_DIR "/bin/rgbdmon");
   if (nm_rc != 0) GTEST_SKIP() << "nm cannot read the binary: " << syms.substr(0, 200);
   EXPECT_GT(std::count(syms.begin(), syms.end(), '\n'), 1000) << "not stripped: nm lists its symbols";
-  for (const char* ns : {"hal::sim::", "hal::simdev::", "board::sim::"})
+  for (const char* ns : {"hal::sim::", "hal::simline::", "board::sim::"})
     EXPECT_EQ(syms.find(ns), std::string::npos) << "bin/rgbdmon defines " << ns << " symbols";
   auto [sim_syms, sim_rc] = shell("nm -C --defined-only " RGBDMON_BINARY_DIR "/bin/rgbdmon-sim");
   ASSERT_EQ(sim_rc, 0);

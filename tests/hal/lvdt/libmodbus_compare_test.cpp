@@ -21,7 +21,7 @@
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 #include "hal/serial/serial_framing.hpp"
 #include "hal/serial/termios_serial_port.hpp"
-#include "hal/simdev/pty.hpp"
+#include "hal/simline/pty.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 using namespace std::chrono_literals;
@@ -127,11 +127,11 @@ INSTANTIATE_TEST_SUITE_P(AllFramings, LibmodbusFraming, ::testing::Values("8N1",
 
 // A null-modem cable: two ptys whose masters a thread joins (as tests/hal/lvdt/pymodbus_peer.py).
 struct NullModem {
-  hal::simdev::Pty a, b;
+  hal::simline::Pty a, b;
   std::atomic<bool> stop{false};
   std::thread pump;
   NullModem() {
-    auto pa = hal::simdev::Pty::open(), pb = hal::simdev::Pty::open();
+    auto pa = hal::simline::Pty::open(), pb = hal::simline::Pty::open();
     EXPECT_TRUE(pa && pb);
     if (!pa || !pb) return;
     a = std::move(*pa);

@@ -8,8 +8,8 @@
 #include "hal/clock/sim_clock.hpp"
 #include "hal/gpio/gpiod_line.hpp"
 #include "hal/serial/libserialport_port.hpp"
-#include "hal/simdev/sim_gpio.hpp"
-#include "hal/simdev/sim_serial_device.hpp"
+#include "hal/simline/sim_gpio.hpp"
+#include "hal/simline/sim_serial_device.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 using namespace std::chrono_literals;
@@ -18,7 +18,7 @@ using hal::device::DeviceError;
 namespace {
 
 // Echoes every byte back, upper-cased (so an echo is told apart from a loop-back).
-class UpperEcho final : public hal::simdev::SimSerialDevice {
+class UpperEcho final : public hal::simline::SimSerialDevice {
  public:
   using SimSerialDevice::SimSerialDevice;
   ~UpperEcho() override { stop(); }
@@ -156,7 +156,7 @@ TEST(GpiodLine, MissingChipNamesChipAndLine) {
 }
 
 TEST(SimGpio, OutputsInputsAndUnknownLines) {
-  hal::simdev::SimGpioChip chip({"INSTR_PWR", "WAKE_IN"});
+  hal::simline::SimGpioChip chip({"INSTR_PWR", "WAKE_IN"});
   auto pwr = chip.line("INSTR_PWR", hal::gpio::Direction::Output);
   ASSERT_TRUE(pwr.ok());
   ASSERT_TRUE(pwr->set(true).ok());

@@ -10,13 +10,13 @@
 
 #include "hal/clock/clock.hpp"
 #include "hal/serial/termios_serial_port.hpp"
-#include "hal/simdev/pty.hpp"
+#include "hal/simline/pty.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
-using hal::simdev::Pty;
+using hal::simline::Pty;
 
 // What arrived at a pty's master within 500 ms (empty when nothing did).
 std::string received(const Pty& pty) {

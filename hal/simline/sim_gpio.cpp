@@ -1,10 +1,10 @@
-#include "hal/simdev/sim_gpio.hpp"
+#include "hal/simline/sim_gpio.hpp"
 
 #include <algorithm>
 
 #include "core/common/strings.hpp"
 
-namespace hal::simdev {
+namespace hal::simline {
 
 SimGpioChip::SimGpioChip(std::vector<std::string> line_names, std::string name)
     : name_(std::move(name)), names_(std::move(line_names)), levels_(names_.size(), false) {}
@@ -43,4 +43,4 @@ core::Result<bool, DeviceError> SimGpioLine::get() {
   return static_cast<bool>(chip_->levels_[index_]);
 }
 
-}  // namespace hal::simdev
+}  // namespace hal::simline

@@ -1,4 +1,4 @@
-#include "hal/simdev/sim_serial_device.hpp"
+#include "hal/simline/sim_serial_device.hpp"
 
 #include <poll.h>
 #include <termios.h>
@@ -9,7 +9,7 @@
 
 #include "hal/sim/simulation_scope.hpp"
 
-namespace hal::simdev {
+namespace hal::simline {
 
 SimSerialDevice::~SimSerialDevice() { stop(); }
 
@@ -100,4 +100,4 @@ void SimSerialDevice::run() {
   }
 }
 
-}  // namespace hal::simdev
+}  // namespace hal::simline

@@ -1,4 +1,4 @@
-#include "hal/simdev/pty.hpp"
+#include "hal/simline/pty.hpp"
 
 #include <fcntl.h>
 #include <stdlib.h>
@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <utility>
 
-namespace hal::simdev {
+namespace hal::simline {
 
 core::Result<Pty, DeviceError> Pty::open() {
   Pty p;
@@ -58,4 +58,4 @@ core::Status<DeviceError> Pty::link(const std::string& path) const {
   return {};
 }
 
-}  // namespace hal::simdev
+}  // namespace hal::simline

@@ -9,7 +9,7 @@
 
 #include "hal/device/device_error.hpp"
 
-namespace hal::simdev {
+namespace hal::simline {
 
 using device::DeviceError;
 
@@ -34,4 +34,4 @@ class Pty {
   std::string slave_path_;
 };
 
-}  // namespace hal::simdev
+}  // namespace hal::simline

@@ -9,7 +9,7 @@
 
 #include "hal/gpio/gpiod_line.hpp"
 
-namespace hal::simdev {
+namespace hal::simline {
 
 using device::DeviceError;
 
@@ -43,4 +43,4 @@ class SimGpioChip {
   mutable std::mutex mu_;
 };
 
-}  // namespace hal::simdev
+}  // namespace hal::simline

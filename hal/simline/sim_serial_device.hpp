@@ -13,9 +13,9 @@
 #include <string_view>
 #include <thread>
 
-#include "hal/simdev/pty.hpp"
+#include "hal/simline/pty.hpp"
 
-namespace hal::simdev {
+namespace hal::simline {
 
 class SimSerialDevice {
  public:
@@ -51,4 +51,4 @@ class SimSerialDevice {
   std::thread thread_;
 };
 
-}  // namespace hal::simdev
+}  // namespace hal::simline
