@@ -10,14 +10,14 @@
 #include <string>
 #include <string_view>
 
-#include "core/config/config_loader.hpp"
+#include "firmware/config/config_loader.hpp"
 #include "core/config/ini_document.hpp"
 
 namespace {
 
 using core::config::IniDocument;
 
-const IniDocument& board() {
+const IniDocument& board_file() {
   static const IniDocument doc = [] {
     auto d = IniDocument::load(RGBDMON_SOURCE_DIR "/board/sim/board.conf");
     if (!d) {
@@ -45,7 +45,7 @@ void check_rewrite(const IniDocument& doc) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace core::config;
+  using namespace firmware::config;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   auto site = IniDocument::parse(text, "fuzz.conf");
   if (!site) {
@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   check_rewrite(*site);
-  const IniDocument* docs[] = {&board(), &*site};
+  const IniDocument* docs[] = {&board_file(), &*site};
   auto config = build_config(docs);
   if (config) (void)render_config(*config);
   for (const auto& e : site->entries()) (void)check_value(e.section, e.key, e.value);
