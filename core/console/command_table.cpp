@@ -40,16 +40,21 @@ void CommandTable::usage(const CommandSpec& c, TextOut& out) const {
   out.line(s);
 }
 
+const CommandSpec* CommandTable::find(const Tokens& t) const {
+  const CommandSpec* best = nullptr;
+  size_t best_n = 0;
+  for (const auto& c : commands_)
+    if (const size_t n = match(c, t); n > best_n) best = &c, best_n = n;
+  return best;
+}
+
 CommandTable::Outcome CommandTable::dispatch(const Tokens& t, bool logged_in, TextOut& out) const {
   if (t.empty()) return Outcome::Empty;
   if (t[0] == "help") {
     help(t.tail(1), out);
     return Outcome::Help;
   }
-  const CommandSpec* best = nullptr;
-  size_t best_n = 0;
-  for (const auto& c : commands_)
-    if (const size_t n = match(c, t); n > best_n) best = &c, best_n = n;
+  const CommandSpec* best = find(t);
   if (!best) {
     std::string subs;  // a group word: list its subcommands
     for (const auto& c : commands_)
@@ -65,6 +70,7 @@ CommandTable::Outcome CommandTable::dispatch(const Tokens& t, bool logged_in, Te
     }
     return Outcome::Unknown;
   }
+  const size_t best_n = match(*best, t);
   const size_t nargs = t.size() - best_n;
   if (nargs < best->min_args || nargs > best->max_args) {
     out.error(std::string(best->words) + (nargs < best->min_args ? ": missing argument" : ": too many arguments"));

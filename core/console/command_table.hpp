@@ -32,6 +32,8 @@ class CommandTable {
   void add(CommandSpec spec);
   Outcome dispatch(const Tokens& words, bool logged_in, TextOut& out) const;
   void help(const Tokens& topic, TextOut& out) const;
+  // The command dispatch() would run for `words` (nullptr: none, or `help`).
+  const CommandSpec* find(const Tokens& words) const;
   // What Tab completes: every command's words, "help" and "help" + every command's words.
   std::vector<std::string> phrases() const;
 

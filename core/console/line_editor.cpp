@@ -204,6 +204,21 @@ void LineEditor::complete(std::string& echo) {
   redraw(echo);
 }
 
+void LineEditor::interject(std::string_view text, std::string& echo) {
+  if (prompt_.size() + shown_.size() < width_) {
+    echo += "\r\x1b[K";  // one row: overwrite the prompt and the line
+  } else {
+    move(shown_cur_, shown_.size(), echo);
+    echo += "\r\n";
+  }
+  echo.append(text);
+  echo += "\r\n";
+  echo += prompt_;
+  shown_.clear();
+  shown_cur_ = 0;
+  redraw(echo);
+}
+
 void LineEditor::csi_final(char c, std::string& echo) {
   const unsigned p = esc_param_;
   switch (c) {

@@ -52,6 +52,10 @@ class LineEditor {
   // The prompt the caller printed before the line (for the column arithmetic and the
   // redraw after a completion list). Call it each time the prompt is printed.
   void set_prompt(std::string_view prompt);
+  // Shows `text` (one line, no CRLF) above the line being typed, e.g. a progress line of a
+  // running epoch: a line that fits its row is rewritten in place, a longer one is left
+  // and the prompt and the line follow below the text. The line and the cursor are kept.
+  void interject(std::string_view text, std::string& echo);
   // The phrases Tab completes against (start-up; sorted and de-duplicated here).
   void set_completions(std::vector<std::string> phrases);
   // The history, newest first (for tests and a future `history` command).

@@ -1,6 +1,9 @@
 // rgbdmon process --reference A --current B --out OUT: the RGB+D method on two epoch bundles.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
+#include <thread>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
@@ -26,6 +29,31 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kName = "process";
+
+// Progress on a terminal (stderr a tty): the pipeline reads its Deadline's clock between
+// its stages and every 64 items of its loops; this clock, with no limit, also prints the
+// stage and the time since the start at most once a second (on the calling thread only:
+// worker threads just read the clock). Nothing is allocated.
+struct ProgressClock {
+  const char* stage = "";
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
+  std::thread::id thread = std::this_thread::get_id();
+
+  static core::Deadline::Ticks now(const void* self) {
+    auto& p = *static_cast<ProgressClock*>(const_cast<void*>(self));
+    const auto t = std::chrono::steady_clock::now();
+    if (std::this_thread::get_id() == p.thread && t - p.last >= std::chrono::seconds(1)) {
+      p.last = t;
+      std::fprintf(stderr, "rgbdmon process: %s: %.0f s elapsed\n", p.stage,
+                   std::chrono::duration<double>(t - p.start).count());
+    }
+    return t.time_since_epoch();
+  }
+  core::Deadline deadline(const char* s) {
+    stage = s;
+    return core::Deadline::at(core::Deadline::Ticks::max(), std::chrono::milliseconds(0), &now, this);
+  }
+};
 
 int error(const std::string& msg) {
   std::fprintf(stderr, "rgbdmon process: %s\n", msg.c_str());
@@ -112,8 +140,12 @@ int process_main(int argc, char** argv) {
   proc.reserve(result);
   const core::pipeline::EpochInput ref_in{&ref.meta, &ref.grey, &ref.cloud, roi.empty() ? nullptr : &roi};
   const core::pipeline::EpochInput cur_in{&cur.meta, &cur.grey, &cur.cloud, roi.empty() ? nullptr : &roi};
-  if (auto st = proc.set_reference(ref_in); !st) return error(st.message());
-  if (auto st = proc.process(cur_in, result); !st) return error(st.message());
+  ProgressClock progress;
+  const bool tty = isatty(STDERR_FILENO);
+  if (auto st = proc.set_reference(ref_in, tty ? progress.deadline("reference") : core::Deadline{}); !st)
+    return error(st.message());
+  if (auto st = proc.process(cur_in, result, tty ? progress.deadline("current") : core::Deadline{}); !st)
+    return error(st.message());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   core::report::RunInfo info;

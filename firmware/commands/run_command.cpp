@@ -169,7 +169,9 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
   console::ConsoleServer server(services);
   const fs::path socket = args->has("data") ? data / fs::path(cfg.console.socket).filename() : fs::path(cfg.console.socket);
   if (auto st = server.listen(socket.string()); !st) std::fprintf(stderr, "rgbdmon run: console: %s\n", st.message().c_str());
-  cycle.set_between_steps([&server] { server.poll_once(0); });
+  // Between the steps and in a long step's progress the sessions are served in the measuring
+  // mode: they read, `epoch cancel` (or Ctrl-C during `epoch run`) cancels, changes wait.
+  cycle.set_between_steps([&server] { server.poll_measuring(); });
   // RGBDMON_TRACE=1: the steps and the commits on stderr (the power-loss test's marks)
   const bool trace = std::getenv("RGBDMON_TRACE") != nullptr;
   // systemd: each step's name as STATUS= (and a watchdog kick); a failed send is reported once.
@@ -185,15 +187,15 @@ int run_with_boards(int argc, char** argv, const RunBoards& boards) {
       if (trace) std::fprintf(stderr, "rgbdmon trace: %s\n", mark);
       notify(mark);
     });
-  // A long step's progress on a terminal (at most once a second).
-  if (isatty(STDERR_FILENO))
-    cycle.set_progress([](const cycle::Progress& p) {
-      if (std::isnan(p.fraction))
-        std::fprintf(stderr, "rgbdmon run: %s: %.0f s\n", p.step, double(p.elapsed.count()) / 1000.0);
-      else
-        std::fprintf(stderr, "rgbdmon run: %s: %.0f s, %.0f %%\n", p.step, double(p.elapsed.count()) / 1000.0,
-                     100.0 * p.fraction);
-    });
+  // A long step's progress (at most once a second) in every console session, and on stderr
+  // when it is a terminal.
+  const bool progress_tty = isatty(STDERR_FILENO);
+  cycle.set_progress([progress_tty, &server](const cycle::Progress& p) {
+    char text[96];
+    cycle::format_progress(p, text, sizeof text);
+    if (progress_tty) std::fprintf(stderr, "rgbdmon run: %s\n", text);
+    server.progress(text);
+  });
   g_cycle = &cycle;
 
   struct sigaction sa{};

@@ -75,6 +75,12 @@ class ApplianceControl {
   // Told after the console changed the reference epoch or the configuration.
   virtual void reference_changed(std::int64_t epoch_id) = 0;
   virtual void config_changed(const core::config::Config& config) = 0;
+  // Asks the epoch being measured to stop (stored as cancelled; the next one runs as
+  // scheduled); says the step it was in. Unavailable without an epoch cycle or a running
+  // epoch. Called from the console server while the epoch runs (its progress hook).
+  virtual core::Result<std::string, ControlError> cancel_epoch() {
+    return core::fail(ControlError::Unavailable, "no epoch cycle runs in this process");
+  }
 };
 
 }  // namespace firmware::console

@@ -82,6 +82,13 @@ void ConsoleSession::epoch_run(const Tokens&, TextOut& o) {
   event("info", strprintf("epoch %lld run from the console", (long long)r->epoch_id));
 }
 
+void ConsoleSession::epoch_cancel(const Tokens&, TextOut& o) {
+  auto r = s_.control.cancel_epoch();
+  if (!control_ok(r, "epoch cancel", o)) return;
+  o.linef("cancelling the epoch in step %s: it is stored as cancelled", r->c_str());
+  event("info", "epoch cancelled from the console in step " + *r);
+}
+
 void ConsoleSession::epoch_list(const Tokens& a, TextOut& o) {
   std::int64_t n = 10;
   if (a.size() == 1 && !parse_number(a[0], "a count", 200, n, o)) return;

@@ -21,6 +21,7 @@ ConsoleServer::ConsoleServer(ConsoleServices& services, size_t max_clients)
     : s_(services), max_clients_(max_clients) {
   clients_.reserve(max_clients + 1);
   out_.reserve(16384);
+  nested_out_.reserve(4096);
 }
 
 ConsoleServer::~ConsoleServer() {
@@ -32,11 +33,11 @@ ConsoleServer::~ConsoleServer() {
   }
 }
 
-void ConsoleServer::start_session(Client& c) {
+void ConsoleServer::start_session(Client& c, std::string& out) {
   c.session = std::make_unique<ConsoleSession>(s_);
-  out_.clear();
-  c.session->start(out_);
-  send_all(c, out_);
+  out.clear();
+  c.session->start(out);
+  send_all(c, out);
 }
 
 core::Status<ServerError> ConsoleServer::open_tty(const std::string& path) {
@@ -49,7 +50,7 @@ core::Status<ServerError> ConsoleServer::open_tty(const std::string& path) {
   }
   tty_path_ = path;
   clients_.push_back(Client{fd, true, nullptr});
-  start_session(clients_.back());
+  start_session(clients_.back(), scratch());
   return {};
 }
 
@@ -95,47 +96,94 @@ void ConsoleServer::accept_client() {
     ::close(fd);
     return;
   }
-  clients_.push_back(Client{fd, false, nullptr});
-  start_session(clients_.back());
+  clients_.push_back(Client{fd, false, nullptr});  // within the reserved capacity: no client moves
+  start_session(clients_.back(), scratch());
 }
 
-bool ConsoleServer::serve_client(Client& c) {
+bool ConsoleServer::serve_client(Client& c, bool measuring) {
   char buf[512];
   const ssize_t r = ::read(c.fd, buf, sizeof buf);
   if (r < 0 && (errno == EINTR || errno == EAGAIN)) return true;
   if (r <= 0) return false;
-  out_.clear();
-  c.session->feed(std::string_view(buf, size_t(r)), out_);
-  const bool sent = send_all(c, out_);
+  std::string& out = scratch();
+  const Client* outer = serving_;
+  if (!outer) serving_ = &c;  // its command may run an epoch that calls progress()
+  out.clear();
+  if (measuring) c.session->feed_while_measuring(std::string_view(buf, size_t(r)), out);
+  else c.session->feed(std::string_view(buf, size_t(r)), out);
+  serving_ = outer;
+  const bool sent = send_all(c, out);
   if (c.session->closed()) {
     if (!c.tty) return false;
-    start_session(c);  // the serial console is always there
+    start_session(c, out);  // the serial console is always there
   }
   return sent;
 }
 
-void ConsoleServer::poll_once(int timeout_ms) {
+bool ConsoleServer::serve_running(Client& c) {
+  char buf[256];
+  const ssize_t r = ::read(c.fd, buf, sizeof buf);
+  if (r < 0 && (errno == EINTR || errno == EAGAIN)) return true;
+  if (r <= 0) return false;
+  nested_out_.clear();
+  c.session->feed_during_command(std::string_view(buf, size_t(r)), nested_out_);
+  return send_all(c, nested_out_);
+}
+
+void ConsoleServer::close_client(size_t index) {
+  Client& c = clients_[index];
+  if (c.tty) raw_.restore();
+  ::close(c.fd);
+  clients_.erase(clients_.begin() + long(index));
+}
+
+void ConsoleServer::poll_clients(int timeout_ms, bool measuring) {
+  const bool nested = serving_ != nullptr;
+  if (!nested)
+    for (size_t i = clients_.size(); i-- > 0;)
+      if (clients_[i].gone) close_client(i);
   pollfd fds[16];
+  size_t index[16];
   size_t n = 0;
-  for (const auto& c : clients_)
-    if (n < 15) fds[n++] = pollfd{c.fd, POLLIN, 0};
+  for (size_t i = 0; i < clients_.size() && n < 15; ++i)
+    if (!clients_[i].gone) index[n] = i, fds[n++] = pollfd{clients_[i].fd, POLLIN, 0};
   const size_t listen_index = n;
   if (listen_fd_ >= 0) fds[n++] = pollfd{listen_fd_, POLLIN, 0};
   if (::poll(fds, nfds_t(n), timeout_ms) <= 0) return;
   // Serve in reverse so that erasing a client keeps the earlier indices valid.
-  for (size_t i = listen_index; i-- > 0;) {
-    if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-    Client& c = clients_[i];
-    const bool alive = (fds[i].revents & POLLIN) ? serve_client(c) : c.tty;
+  for (size_t k = listen_index; k-- > 0;) {
+    if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+    Client& c = clients_[index[k]];
+    const bool input = fds[k].revents & POLLIN;
+    const bool alive = !input ? c.tty : &c == serving_ ? serve_running(c) : serve_client(c, measuring);
     if (!alive) {
-      if (c.tty) raw_.restore();
-      ::close(c.fd);
-      clients_.erase(clients_.begin() + long(i));
-    } else if (c.tty && !(fds[i].revents & POLLIN)) {
+      if (nested) c.gone = true;  // the outer call may still use it
+      else close_client(index[k]);
+    } else if (c.tty && !input && !measuring) {
       ::usleep(50000);  // hang-up on the terminal: nobody connected, do not spin
     }
   }
   if (listen_fd_ >= 0 && (fds[listen_index].revents & POLLIN)) accept_client();
+}
+
+void ConsoleServer::poll_once(int timeout_ms) { poll_clients(timeout_ms, serving_ != nullptr); }
+
+void ConsoleServer::poll_measuring() { poll_clients(0, true); }
+
+void ConsoleServer::progress(std::string_view line) {
+  for (auto& c : clients_) {
+    if (c.gone || !c.session) continue;
+    std::string& out = nested_out_;  // out_ holds the output of the session that runs `epoch run`
+    out.clear();
+    if (&c == serving_) {  // its command runs: what it echoed so far (the command line) goes first
+      if (!send_all(c, out_)) c.gone = true;
+      out_.clear();
+      out.append(line).append("\r\n");  // no prompt shown: a plain line
+    }
+    else c.session->notice(line, out);
+    if (!send_all(c, out)) c.gone = true;
+  }
+  poll_measuring();
 }
 
 void ConsoleServer::serve(const std::atomic<bool>& stop, int poll_ms) {

@@ -13,6 +13,8 @@ ConsoleSession::ConsoleSession(ConsoleServices& services)
   epochs_.reserve(200);
   events_.reserve(200);
   rows_.reserve(16);
+  held_.reserve(256);
+  feeding_.reserve(256);
   add_commands();
   // Tab completes the commands, `help CMD`, the keys of `config set` and the sections of
   // `config show`, all from their tables (the command table, the config schema).
@@ -39,6 +41,33 @@ void ConsoleSession::prompt() {
 }
 
 void ConsoleSession::feed(std::string_view in, std::string& out) {
+  feed_keys(in, out);
+  while (!held_.empty() && !closed_) {  // what was typed while `epoch run` ran
+    feeding_.swap(held_);
+    held_.clear();
+    feed_keys(feeding_, out);
+  }
+}
+
+void ConsoleSession::feed_while_measuring(std::string_view in, std::string& out) {
+  measuring_ = true;
+  feed(in, out);
+  measuring_ = false;
+}
+
+void ConsoleSession::feed_during_command(std::string_view in, std::string& out) {
+  for (char c : in) {
+    if (c != '\x03') {
+      if (held_.size() < held_.capacity()) held_.push_back(c);  // beyond that: dropped
+      continue;
+    }
+    auto r = s_.control.cancel_epoch();
+    if (r) out += core::strprintf("^C cancelling the epoch in step %s\r\n", r->c_str());
+    else out += "^C " + r.message() + "\r\n";
+  }
+}
+
+void ConsoleSession::feed_keys(std::string_view in, std::string& out) {
   for (char c : in) {
     if (closed_) return;
     switch (editor_.feed(c, out)) {
@@ -65,6 +94,11 @@ void ConsoleSession::execute(std::string_view line) {
     out_.error(t.message());
     return;
   }
+  if (measuring_)
+    if (const auto* c = table_.find(t.value()); c && c->needs_login) {
+      out_.error(std::string(c->words) + " waits until the epoch being measured is done ('epoch cancel' stops it)");
+      return;
+    }
   table_.dispatch(t.value(), logged_in_, out_);
 }
 
@@ -89,8 +123,14 @@ void ConsoleSession::add_commands() {
        0, 0, false, bind(&ConsoleSession::status)},
       {"epoch run", "", "measure one epoch now (outside the schedule)",
        "Runs the whole epoch cycle once: power, station check, image and scan, LVDT, processing against the "
-       "reference, alarms, storage. Waits until it is done.",
+       "reference, alarms, storage. Shows the progress of the scan and the processing, at most a line a "
+       "second; Ctrl-C cancels it. Waits until it is done.",
        0, 0, false, bind(&ConsoleSession::epoch_run)},
+      {"epoch cancel", "", "stop the running epoch (stored as cancelled)",
+       "The running step stops at its next check (the scan import, the processing's stages and loops); "
+       "the epoch is stored as cancelled and the next one runs as scheduled. Works from any session while "
+       "an epoch runs, on its schedule or from 'epoch run'.",
+       0, 0, false, bind(&ConsoleSession::epoch_cancel)},
       {"epoch list", "[N]", "the last N epochs (default 10, at most 200)",
        "One line per epoch, newest first: id, time, status, features, mean and max dh, LVDT, alarm. "
        "R marks the reference epoch.",

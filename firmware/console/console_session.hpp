@@ -5,7 +5,11 @@
 // the command table and the login state; the commands work against the shared
 // ConsoleServices. Output is plain ASCII, CRLF, at most 80 columns, no tabs.
 //
-// Commands: help [CMD], status, epoch run, epoch list [N], epoch show N, reference set N*,
+// While an epoch is measured (the cycle's progress hook polls the server) a session reads
+// and shows but changes nothing: commands that need a login wait; `epoch cancel` stops the
+// epoch, and so does Ctrl-C in the session whose `epoch run` is running.
+//
+// Commands: help [CMD], status, epoch run, epoch cancel, epoch list [N], epoch show N, reference set N*,
 // lvdt read, instrument ping, station check, config show [SECTION], config set KEY VALUE*,
 // log [N], selftest, login PIN, logout, exit   (* = needs login)
 #include <string>
@@ -27,6 +31,13 @@ class ConsoleSession {
   void start(std::string& out);
   // Feeds received bytes; appends what to send back (echo, output, prompt) to `out`.
   void feed(std::string_view in, std::string& out);
+  // The same while an epoch is measured (from the progress hook): changing commands wait.
+  void feed_while_measuring(std::string_view in, std::string& out);
+  // Bytes typed into this session while its own command (`epoch run`) runs: Ctrl-C cancels
+  // the epoch (the answer goes to `out`), the other keys are kept and fed once it is done.
+  void feed_during_command(std::string_view in, std::string& out);
+  // A line (progress of the running epoch) shown above the line being typed.
+  void notice(std::string_view line, std::string& out) { editor_.interject(line, out); }
   bool closed() const { return closed_; }
   bool logged_in() const { return logged_in_; }
 
@@ -34,6 +45,7 @@ class ConsoleSession {
   using Tokens = core::console::Tokens;
   using TextOut = core::console::TextOut;
 
+  void feed_keys(std::string_view in, std::string& out);
   void execute(std::string_view line);
   void prompt();
   void add_commands();
@@ -41,6 +53,7 @@ class ConsoleSession {
 
   void status(const Tokens&, TextOut&);
   void epoch_run(const Tokens&, TextOut&);
+  void epoch_cancel(const Tokens&, TextOut&);
   void epoch_list(const Tokens&, TextOut&);
   void epoch_show(const Tokens&, TextOut&);
   void reference_set(const Tokens&, TextOut&);
@@ -60,6 +73,8 @@ class ConsoleSession {
   TextOut out_;
   bool logged_in_ = false;
   bool closed_ = false;
+  bool measuring_ = false;  // an epoch is measured: changing commands wait
+  std::string held_, feeding_;  // keys typed during the session's own command (reserved)
   std::vector<storage::EpochRecord> epochs_;
   std::vector<storage::EventRecord> events_;
   std::vector<storage::ResultRow> rows_;

@@ -43,6 +43,14 @@ core::Result<console::EpochOutcome, ControlError> CycleControl::run_epoch() {
   return o;
 }
 
+core::Result<std::string, ControlError> CycleControl::cancel_epoch() {
+  if (c_.state == CycleState::Sleeping) return fail(ControlError::Unavailable, "no epoch is being measured");
+  if (c_.state >= CycleState::Persist)
+    return fail(ControlError::Busy, std::string("too late: the epoch is in step ") + to_string(c_.state));
+  cycle_.cancel();
+  return std::string(to_string(c_.state));
+}
+
 core::Result<std::vector<console::LvdtValue>, ControlError> CycleControl::read_lvdt() {
   if (c_.dev.lvdt_count > 0)  // without one: Unavailable, busy or not
     if (auto st = idle(); !st) return st.error();

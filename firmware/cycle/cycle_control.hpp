@@ -37,6 +37,7 @@ class CycleControl final : public console::ApplianceControl {
   std::vector<console::SelfTestItem> self_test() override;
   void reference_changed(std::int64_t epoch_id) override;
   void config_changed(const core::config::Config& config) override;
+  core::Result<std::string, console::ControlError> cancel_epoch() override;
 
  private:
   StepStatus idle() const;  // Busy while an epoch runs

@@ -5,6 +5,7 @@
 // (CycleSettings::progress, 1 s) to the owner's sink (EpochCycle::set_progress).
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 
 namespace firmware::cycle {
 
@@ -13,5 +14,9 @@ struct Progress {
   std::chrono::milliseconds elapsed{0};  // since the step started
   double fraction = NAN;               // 0..1, NaN = not known
 };
+
+// "process: 12 s elapsed, 40 % done" ("acquire: 3 s elapsed" without a fraction) into
+// `buf` (no allocation); returns buf. The same words on the console and on stderr.
+const char* format_progress(const Progress& p, char* buf, size_t size);
 
 }  // namespace firmware::cycle

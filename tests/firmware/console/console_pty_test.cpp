@@ -239,7 +239,7 @@ TEST_F(ConsolePty, HelpListsEveryCommand) {
     EXPECT_TRUE(has(h, c)) << c << "\n" << h;
   size_t lines = 0;  // one line per command: no summary wraps
   for (size_t p = h.find("\r\n"); p != std::string::npos; p = h.find("\r\n", p + 2)) ++lines;
-  EXPECT_EQ(lines, 17u) << h;
+  EXPECT_EQ(lines, 18u) << h;
   const std::string d = cmd("help reference set");
   EXPECT_TRUE(has(d, "usage: reference set N\r\n")) << d;
   EXPECT_TRUE(has(d, "(needs login)")) << d;
@@ -278,7 +278,7 @@ TEST_F(ConsolePty, StatusAndEpochCommands) {
   EXPECT_EQ(cmd("epoch show 99"), "error: no epoch 99 (see 'epoch list')\r\n");
   EXPECT_EQ(cmd("epoch show"), "error: epoch show: missing argument\r\nusage: epoch show N\r\n");
   EXPECT_EQ(cmd("epoch show -1"), "error: '-1' is not an epoch id (a number 1 .. 999999999999999)\r\n");
-  EXPECT_EQ(cmd("epoch"), "error: epoch needs a subcommand: epoch run, epoch list, epoch show\r\n");
+  EXPECT_EQ(cmd("epoch"), "error: epoch needs a subcommand: epoch run, epoch cancel, epoch list, epoch show\r\n");
 
   EXPECT_EQ(cmd("epoch run"), "epoch 5 done: 900 features, max dh 0.90 mm, no alarm\r\n");
   EXPECT_EQ(control.epochs_run.load(), 1);
@@ -439,7 +439,7 @@ TEST_F(ConsolePty, HistoryCompletionAndEditingAsAPersonTypes) {
   EXPECT_TRUE(has(out, "alarm.dh_limit_mm = 5\r\nalarm.significance = 0.05\r\n")) << out;
   // Two tabs where nothing is shared: the candidates, then the prompt and the line again.
   out = keys("help epoch \t", "rgbdmon> help epoch ");
-  EXPECT_TRUE(has(out, "\r\nlist  run  show\r\nrgbdmon> help epoch ")) << out;
+  EXPECT_TRUE(has(out, "\r\ncancel  list  run  show\r\nrgbdmon> help epoch ")) << out;
   out = keys("sh\t\r", "rgbdmon> ");
   EXPECT_TRUE(has(out, "usage: epoch show N")) << out;
   // A config key: "config set alarm.d" + Tab is the whole key.

@@ -6,3 +6,5 @@ if(NOT RGBDMON_SANITIZE)
   rgbdmon_test(firmware_cycle_alloc_test SOURCES cycle_alloc_test.cpp ../../bench/alloc_counter.cpp LIBS firmware_cycle board_sim)
 endif()
 rgbdmon_test(firmware_cycle_limits_test SOURCES step_limits_test.cpp LIBS firmware_cycle board_sim)
+# #15 item 1's "Done means": a console session on a pty during an epoch on the sim board.
+rgbdmon_test(firmware_console_progress_test SOURCES console_progress_test.cpp LIBS firmware_cycle firmware_console board_sim)
