@@ -194,3 +194,21 @@ TEST(LineEditing, NoAllocationPerKey) {
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_EQ(e.history(0), "epoch list 12");
 }
+
+// A progress line of a running epoch shown above the line being typed (#15 item 1): the
+// row is rewritten in place, the half-typed line and its cursor come back; a line longer
+// than its row is left and the text goes below it.
+TEST(LineEditing, InterjectKeepsTheHalfTypedLine) {
+  LineEditor e = with_prompt(60, 4, 20);
+  auto f = feed(e, std::string("stus") + kLeft + kLeft);
+  std::string echo;
+  e.interject("process: 3 s elapsed", echo);
+  EXPECT_EQ(echo, "\r\x1b[Kprocess: 3 s elapsed\r\nrgbdmon> stus\b\b");
+  f = feed(e, "at\r");
+  ASSERT_EQ(f.lines.size(), 1u);
+  EXPECT_EQ(f.lines[0], "status");
+  feed(e, "epoch list 10 20");  // 9 + 16 columns: two rows of 20
+  echo.clear();
+  e.interject("x", echo);
+  EXPECT_EQ(echo, "\r\nx\r\nrgbdmon> epoch list 10 20");
+}
