@@ -40,6 +40,11 @@ struct BoardDevices {
   // Told at wake with the number of the epoch about to be measured (0, 1, ...): the sim
   // board selects the simulated beam's load step with it.
   std::function<void(std::int64_t)> on_wake;
+  // Board data for the console's `status`, one line each: the clock's sync state (the
+  // kernel's on a real board, "simulated" on sim) and the supply voltage or battery where
+  // the board has an ADC wired to it (unset = "none": rpi4, bbb and sim have none).
+  std::function<std::string()> clock_sync;
+  std::function<std::string()> supply;
 };
 
 }  // namespace board::common

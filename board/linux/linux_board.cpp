@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "board/linux/absent_line.hpp"
+#include "hal/clock/clock_sync.hpp"
 #include "hal/clock/rtc_wake_alarm.hpp"
 #include "hal/gpio/gpiod_line.hpp"
 #include "hal/import/import_station.hpp"
@@ -154,6 +155,7 @@ board::common::BoardDevices LinuxBoard::devices() {
   d.importer = importer_.get();
   d.schedule_clock = &clock_;
   d.step_clock = &clock_;
+  d.clock_sync = hal::clock::kernel_clock_sync;  // no supply ADC on rpi4 or bbb (docs/console.md)
   return d;
 }
 

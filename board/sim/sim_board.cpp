@@ -132,6 +132,7 @@ board::common::BoardDevices SimBoard::devices() {
   d.importer = importer_.get();
   d.schedule_clock = &sim_clock_;
   d.step_clock = &steady_;
+  d.clock_sync = [] { return std::string("simulated"); };
   d.on_wake = [this](std::int64_t n) { station_->set_load_step(int(n)); };
   return d;
 }

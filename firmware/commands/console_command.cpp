@@ -129,7 +129,7 @@ int console_main(int argc, char** argv) {
     if (cfg.rtc.wakealarm.empty() || cfg.rtc.wakealarm == "none") return "";
     auto t = hal::clock::RtcWakeAlarm(cfg.rtc.wakealarm).get();
     return t && *t > std::int64_t(std::time(nullptr)) ? std::string(core::iso_utc(*t).text) : "";  // a past one has fired
-  });
+  }, data);
   ConsoleServices services{config, db, &ring, control, guard, pin_problem, now_iso};
   ConsoleServer server(services);
   if (tty)

@@ -1,1 +1,2 @@
-rgbdmon_module(firmware_console DEPS core_config core_console firmware_storage ${RGBDMON_MBEDCRYPTO})
+rgbdmon_module(firmware_console DEPS core_config core_console firmware_storage hal_clock ${RGBDMON_MBEDCRYPTO})
+target_include_directories(firmware_console PRIVATE ${CMAKE_BINARY_DIR}/generated)  # firmware/version.hpp

@@ -21,10 +21,23 @@ enum class ControlError {
   Failed,       // the step ran and failed (message has the reason)
 };
 
+// What `status` shows of the appliance (ConsoleSession::status renders it; the version,
+// system uptime, reference, stored epochs and raw ring it finds itself). A text left empty
+// or an absent value is shown as "-" (not known in this process).
 struct ApplianceStatus {
   std::string state;                     // "sleeping", "measuring", "offline" ...
   std::optional<std::int64_t> last_epoch;
   std::string next_epoch_time;           // ISO 8601 UTC, "" = not scheduled
+  std::optional<std::int64_t> cycle_uptime_s;  // since the epoch cycle started
+  std::string clock_sync;                // "synchronized (max error 3.1 ms)", "simulated" ...
+  std::string station_check;             // the last one since start-up: "ok, max 0.8 of 3.0 mm"
+  std::string alarm;                     // "ALARM (epoch 7)", "clear" (alarm output)
+  std::string uplink;                    // "not configured", "ok", "failing (3 in a row): why"
+  std::optional<std::int64_t> outbox_depth;  // records waiting in the outbox
+  std::string last_delivery;             // ISO 8601 UTC, "never (since start-up)"
+  std::optional<std::uint64_t> disk_free_bytes, disk_total_bytes;  // the data directory's file system
+  std::string watchdog;                  // "kicked at every step, 60 s timeout", "none"
+  std::string supply;                    // the board's supply voltage or battery, "none"
 };
 
 struct EpochOutcome {

@@ -1,9 +1,12 @@
 // The handlers of ConsoleSession's commands (the table is in console_session.cpp).
+#include <time.h>
+
 #include <cmath>
 
 #include "core/common/strings.hpp"
 #include "core/config/config_loader.hpp"
 #include "firmware/console/console_session.hpp"
+#include "firmware/version.hpp"
 
 namespace firmware::console {
 
@@ -53,26 +56,69 @@ bool control_ok(const R& r, const char* what, core::console::TextOut& o) {
 
 }  // namespace
 
+namespace {
+
+// "3 d 04:12:05" (days only when there are some)
+std::string status_duration(std::int64_t s) {
+  if (s < 0) s = 0;
+  const long long d = s / 86400, h = s / 3600 % 24, m = s / 60 % 60, sec = s % 60;
+  return d ? strprintf("%lld d %02lld:%02lld:%02lld", d, h, m, sec) : strprintf("%02lld:%02lld:%02lld", h, m, sec);
+}
+
+}  // namespace
+
+// Everything a technician asks first (issue 15 item 3); one field per line, every value
+// short enough for column 22 of 80 (a longer one, such as an uplink error, wraps at a space).
 void ConsoleSession::status(const Tokens&, TextOut& o) {
   const auto& c = s_.config.config();
   const ApplianceStatus st = s_.control.status();
+  const auto text = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
   o.field("appliance", c.appliance_id);
+  o.field("version", strprintf("rgbdmon %s (%s)", firmware::kVersion, firmware::kBuild));
   o.field("state", st.state);
-  o.field("last epoch", st.last_epoch ? std::to_string(*st.last_epoch) : "-");
+  timespec boot{};
+  const std::string system_up =
+      ::clock_gettime(CLOCK_BOOTTIME, &boot) == 0 ? "system " + status_duration(boot.tv_sec) : "system -";
+  o.field("uptime", system_up + (st.cycle_uptime_s ? ", cycle " + status_duration(*st.cycle_uptime_s)
+                                                   : std::string(", no epoch cycle")));
+  o.field("time", s_.now_iso());
+  o.field("clock", text(st.clock_sync));
+  // The newest stored epoch (the cycle's last one, or the last before this console started).
+  const auto newest = s_.storage.recent_epochs(1, epochs_);
+  const storage::EpochRecord* last = newest && !epochs_.empty() ? &epochs_.front() : nullptr;
+  if (!newest) o.field("last epoch", "error: " + newest.message());
+  else if (last) o.field("last epoch", strprintf("%lld, %s, %s", (long long)last->id, last->time.c_str(), last->status.c_str()));
+  else o.field("last epoch", st.last_epoch ? std::to_string(*st.last_epoch) : "none yet");
   o.field("next epoch", st.next_epoch_time.empty() ? "-" : st.next_epoch_time);
   o.field("schedule", strprintf("every %lld s", (long long)c.schedule_interval_s));
   auto ref = s_.storage.reference();
   o.field("reference epoch", !ref ? "error: " + ref.message() : *ref ? std::to_string(*ref) : "none set");
   auto n = s_.storage.epoch_count();
   o.field("epochs stored", n ? std::to_string(*n) : "error: " + n.message());
+  o.field("station check", text(st.station_check));
+  if (!st.alarm.empty()) o.field("alarm", st.alarm);
+  else if (last) o.field("alarm", strprintf("%s at the last epoch (%lld)", last->alarm ? "ALARM" : "clear", (long long)last->id));
+  else o.field("alarm", "-");
+  o.field("uplink", text(st.uplink));
+  o.field("outbox", st.outbox_depth ? strprintf("%lld records waiting", (long long)*st.outbox_depth) : "-");
+  o.field("last delivery", text(st.last_delivery));
+  if (st.disk_free_bytes && st.disk_total_bytes && *st.disk_total_bytes)
+    o.field("disk free", strprintf("%.1f of %.1f GB (%.0f %%)", double(*st.disk_free_bytes) / 1e9,
+                                   double(*st.disk_total_bytes) / 1e9,
+                                   100.0 * double(*st.disk_free_bytes) / double(*st.disk_total_bytes)));
+  else
+    o.field("disk free", "-");
   if (s_.ring)
     o.field("raw ring", strprintf("%.1f of %.0f MB, %zu epochs", double(s_.ring->used_bytes()) / 1048576.0,
                                   double(s_.ring->quota_bytes()) / 1048576.0, s_.ring->epoch_count()));
+  else
+    o.field("raw ring", "-");
+  o.field("watchdog", text(st.watchdog));
+  o.field("supply", text(st.supply));
   const long long locked = s_.pins.retry_in_ms();
   o.field("login", logged_in_ ? "logged in"
                    : locked   ? strprintf("locked for %lld s (too many wrong PINs)", (locked + 999) / 1000)
                               : "not logged in");
-  o.field("time", s_.now_iso());
 }
 
 void ConsoleSession::epoch_run(const Tokens&, TextOut& o) {

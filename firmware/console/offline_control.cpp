@@ -1,5 +1,7 @@
 #include "firmware/console/offline_control.hpp"
 
+#include "hal/clock/clock_sync.hpp"
+
 namespace firmware::console {
 
 core::Error<ControlError> OfflineControl::offline() const {
@@ -14,9 +16,18 @@ core::Error<ControlError> OfflineControl::offline() const {
 }
 
 ApplianceStatus OfflineControl::status() {
-  const std::string wake = next_wake();
-  if (wake.empty()) return {"offline (console only, no epoch cycle)", std::nullopt, ""};
-  return {"between wakes (console only, no epoch cycle)", std::nullopt, wake};
+  ApplianceStatus s;
+  s.next_epoch_time = next_wake();
+  s.state = s.next_epoch_time.empty() ? "offline (console only, no epoch cycle)"
+                                      : "between wakes (console only, no epoch cycle)";
+  s.clock_sync = hal::clock::kernel_clock_sync();
+  s.uplink = "not running in this console";
+  std::error_code ec;
+  if (const auto space = std::filesystem::space(data_dir_, ec); !data_dir_.empty() && !ec) {
+    s.disk_free_bytes = space.available;
+    s.disk_total_bytes = space.capacity;
+  }
+  return s;
 }
 core::Result<EpochOutcome, ControlError> OfflineControl::run_epoch() { return offline(); }
 core::Result<std::vector<LvdtValue>, ControlError> OfflineControl::read_lvdt() { return offline(); }

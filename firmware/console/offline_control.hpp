@@ -3,7 +3,9 @@
 // (`rgbdmon console --tty ...`; on the BeagleBone between two wakes, as the cycle runs as a
 // one-shot per epoch): device and cycle commands say so, when the next wake is (the RTC
 // wake alarm, if the caller can tell) and that during a wake `rgbdmon console --attach`
-// reaches the running cycle.
+// reaches the running cycle. Its `status` knows the kernel clock's sync state and the data
+// directory's free space; the uplink, watchdog and supply are the cycle's (shown as "-").
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -13,8 +15,10 @@ namespace firmware::console {
 
 class OfflineControl final : public ApplianceControl {
  public:
-  // next_wake: the next wake as ISO 8601 UTC, "" = not known (none = never asked).
-  explicit OfflineControl(std::function<std::string()> next_wake = {}) : next_wake_(std::move(next_wake)) {}
+  // next_wake: the next wake as ISO 8601 UTC, "" = not known (none = never asked);
+  // data_dir: the data directory, whose file system's free space `status` shows ("" = none).
+  explicit OfflineControl(std::function<std::string()> next_wake = {}, std::filesystem::path data_dir = {})
+      : next_wake_(std::move(next_wake)), data_dir_(std::move(data_dir)) {}
 
   ApplianceStatus status() override;
   core::Result<EpochOutcome, ControlError> run_epoch() override;
@@ -30,6 +34,7 @@ class OfflineControl final : public ApplianceControl {
   core::Error<ControlError> offline() const;
 
   std::function<std::string()> next_wake_;
+  std::filesystem::path data_dir_;
 };
 
 }  // namespace firmware::console

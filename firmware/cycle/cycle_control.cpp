@@ -1,5 +1,7 @@
 #include "firmware/cycle/cycle_control.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <utility>
 
 #include "core/common/iso_time.hpp"
@@ -25,6 +27,38 @@ console::ApplianceStatus CycleControl::status() {
   if (c_.last.record.id) s.last_epoch = c_.last.record.id;
   const auto left = std::chrono::duration_cast<std::chrono::seconds>(c_.next_due - c_.dev.schedule_clock->now());
   s.next_epoch_time = core::iso_utc(c_.now_s() + left.count()).text;
+  s.cycle_uptime_s = std::chrono::duration_cast<std::chrono::seconds>(c_.dev.step_clock->now() - c_.started).count();
+  s.clock_sync = c_.dev.clock_sync ? c_.dev.clock_sync() : "";
+  const auto& sc = c_.station;
+  if (c_.station_time_s) {
+    double worst = 0;
+    for (const auto& p : sc.points) worst = std::max(worst, p.deviation_mm);
+    s.station_check = core::strprintf("%s, max %.1f of %.1f mm, ", sc.ok ? "ok" : "MOVED", worst, sc.tolerance_mm) +
+                      core::iso_utc(*c_.station_time_s).text;
+  } else {
+    s.station_check = c_.dev.instrument->capabilities().motorized ? "none since start-up" : "none (import only)";
+  }
+  s.alarm = c_.alarm_epoch ? "ALARM since epoch " + std::to_string(c_.alarm_epoch) + " (output latched on)" : "clear";
+  if (const auto* up = c_.dev.uplink) {
+    s.uplink = up->consecutive_failures() == 0
+                   ? std::string("ok")
+                   : core::strprintf("failing (%d in a row): ", up->consecutive_failures()) + up->last_failure();
+    if (auto n = c_.dev.uplink->pending()) s.outbox_depth = *n;
+    s.last_delivery = up->last_delivery_ms() ? core::iso_utc(up->last_delivery_ms() / 1000).text
+                                             : std::string("never (since start-up)");
+  } else {
+    s.uplink = "not configured ([uplink] host)";
+  }
+  std::error_code ec;
+  if (const auto space = std::filesystem::space(c_.data_dir, ec); !ec) {
+    s.disk_free_bytes = space.available;
+    s.disk_total_bytes = space.capacity;
+  }
+  if (c_.dev.watchdog)
+    s.watchdog = core::strprintf("kicked at every step, %lld s timeout", (long long)c_.dev.watchdog->timeout().count());
+  else
+    s.watchdog = "none";
+  s.supply = c_.dev.supply ? c_.dev.supply() : "none";
   return s;
 }
 

@@ -32,6 +32,7 @@ StepStatus PersistStep::run(StepContext& c) {
   auto id = c.db.add_epoch(rec);
   if (!id) return failed(id.message());
   rec.id = *id;
+  if (rec.alarm) c.alarm_epoch = rec.id;  // AlarmStep set the output
   if (c.processed) {
     if (auto st = c.db.add_results(rec.id, mapper_.result_rows(c.result)); !st) return failed(st.message());
     if (c.settings.reports)

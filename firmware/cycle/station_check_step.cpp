@@ -50,6 +50,7 @@ StepStatus StationCheckStep::measure(StepContext& c) {
     check.ok = check.ok && p.ok;
     check.points.push_back(std::move(p));
   }
+  c.station_time_s = c.now_s();
   return {};
 }
 

@@ -9,7 +9,9 @@ namespace firmware::cycle {
 
 StepContext::StepContext(const core::config::Config& cfg, CycleDevices devices, storage::Storage& database,
                          storage::RawRing& raw_ring, const std::filesystem::path& data, CycleSettings s)
-    : config(cfg), dev(std::move(devices)), db(database), ring(raw_ring), data_dir(data), settings(s) {}
+    : config(cfg), dev(std::move(devices)), db(database), ring(raw_ring), data_dir(data), settings(s) {
+  if (dev.step_clock) started = dev.step_clock->now();
+}
 
 void StepContext::reserve() {
   const auto& cap = config.capacities;

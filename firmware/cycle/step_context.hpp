@@ -101,6 +101,9 @@ struct StepContext {
   bool processed = false;
   std::array<std::optional<double>, hal::lvdt::kMaxChannels> lvdt_mm{};  // per channel of dev.lvdt (LvdtStep)
   console::StationCheckReport station;  // the last station check
+  std::optional<std::int64_t> station_time_s;  // when it was measured (now_s(); none since start-up)
+  std::int64_t alarm_epoch = 0;         // the latest epoch that raised the alarm (its output stays on)
+  hal::clock::TimePoint started{};      // when the cycle was made, on the step clock (status: uptime)
   double station_residual_mm = 0;
   StoredEpoch last;
 

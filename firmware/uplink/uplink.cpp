@@ -14,6 +14,7 @@ namespace wire = core::wire;
 namespace {
 constexpr size_t kRecordHeadroom = 256;  // map, ids, strings of a record
 constexpr size_t kMaxBytesPerPoint = 25;  // 5 integers of at most 5 bytes (32-bit values)
+constexpr size_t kFailureText = 200;  // last_failure(): the reason of a failed attempt, cut there
 }  // namespace
 
 Uplink::Uplink(Outbox& outbox, MqttSession& session, UplinkConfig config)
@@ -31,6 +32,7 @@ Uplink::Uplink(Outbox& outbox, MqttSession& session, UplinkConfig config)
   record_.payload.reserve(max_payload_bytes(config_));
   geometry_buf_.resize(wire::max_geometry_bytes(config_.max_points, config_.max_thumbnail_bytes));
   geometry_id_.reserve(kRecordHeadroom);
+  last_failure_.reserve(kFailureText);
   command_.appliance_id.reserve(kRecordHeadroom);
   command_.epoch_id.reserve(kRecordHeadroom);
 }
@@ -105,6 +107,7 @@ UplinkStatus Uplink::submit(const wire::EpochSummary& s, std::span<const wire::R
 
 UplinkStatus Uplink::defer(int64_t now_ms, const UplinkStatus& why) {
   ++failures_;
+  last_failure_.assign(why.message().data(), std::min(why.message().size(), kFailureText));
   const int shift = std::min(failures_ - 1, 30);
   const int64_t d = std::min<int64_t>(config_.backoff_max_ms, int64_t{config_.backoff_base_ms} << shift);
   const int64_t delay = d / 2 + static_cast<int64_t>(rng_() % static_cast<uint64_t>(d / 2 + 1));
@@ -135,8 +138,9 @@ UplinkStatus Uplink::service(int64_t now_ms, int max_records) {
     if (auto st = session_.publish(record_.topic, record_.payload); !st) return defer(now_ms, st);
     if (auto st = outbox_.remove(record_.id); !st) return st;
     failures_ = 0;
+    last_failure_.clear();
     ++sent_total_;
-    last_activity_ms_ = now_ms;
+    last_activity_ms_ = last_delivery_ms_ = now_ms;
   }
   if (!session_.connected()) return {};
   auto more = outbox_.next_due(now_ms, record_, min_priority);  // anything left to send now?

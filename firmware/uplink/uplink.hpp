@@ -69,6 +69,12 @@ class Uplink {
   bool in_window(int64_t now_ms) const;
   int64_t sent_total() const { return sent_total_; }
   int consecutive_failures() const { return failures_; }
+  // When the broker last acknowledged a record (the now_ms of that service(); 0 = never in
+  // this process) and why the last failed attempt failed ("" = none since the last delivery).
+  int64_t last_delivery_ms() const { return last_delivery_ms_; }
+  const std::string& last_failure() const { return last_failure_; }
+  // Records in the outbox (sent or not yet due): the console's `status`.
+  UplinkResult<int64_t> pending() { return outbox_.pending(); }
   int64_t geometry_requests() const { return geometry_requests_; }  // office requests answered
   // Why the last refused command was refused (undecodable, another appliance's), or empty.
   const std::string& last_command_error() const { return last_command_error_; }
@@ -98,6 +104,8 @@ class Uplink {
   int failures_ = 0;
   int64_t last_activity_ms_ = 0;
   int64_t sent_total_ = 0;
+  int64_t last_delivery_ms_ = 0;
+  std::string last_failure_;  // reserved once; longer reasons are cut
 };
 
 }  // namespace firmware::uplink

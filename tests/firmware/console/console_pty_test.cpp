@@ -32,7 +32,13 @@ class FakeControl final : public ApplianceControl {
   std::atomic<int> config_changes{0};
   storage::Storage* db = nullptr;
 
-  ApplianceStatus status() override { return {"sleeping", 3, "2026-06-01T13:00:00Z"}; }
+  ApplianceStatus status() override {
+    ApplianceStatus s;
+    s.state = "sleeping";
+    s.last_epoch = 3;
+    s.next_epoch_time = "2026-06-01T13:00:00Z";
+    return s;
+  }
   core::Result<EpochOutcome, ControlError> run_epoch() override {
     ++epochs_run;
     storage::EpochRecord e{0, "2026-06-01T12:30:00Z", "ok", "", 900, 0.2, 0.9, 3.9, false, false};

@@ -3,6 +3,8 @@
 // alarm tells, when the next wake is.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "firmware/console/offline_control.hpp"
 
 using firmware::console::ControlError;
@@ -31,4 +33,21 @@ TEST(ConsoleOffline, SaysWhenTheNextWakeIs) {
             "the epoch cycle is not running in this console; attach to the running appliance (rgbdmon console "
             "--attach SOCKET)");
   EXPECT_EQ(OfflineControl().status().next_epoch_time, "");
+}
+
+// `status` without the cycle says what this console knows: the kernel clock's sync state
+// and the data directory's free space; the uplink is the cycle's.
+TEST(ConsoleOffline, StatusSaysWhatItKnows) {
+  OfflineControl c({}, std::filesystem::temp_directory_path());
+  const auto st = c.status();
+  EXPECT_TRUE(st.clock_sync.rfind("synchronized (max error ", 0) == 0 || st.clock_sync.rfind("unsynchronized", 0) == 0 ||
+              st.clock_sync.rfind("unknown (adjtimex: ", 0) == 0)
+      << st.clock_sync;
+  EXPECT_EQ(st.uplink, "not running in this console");
+  ASSERT_TRUE(st.disk_free_bytes && st.disk_total_bytes);
+  EXPECT_LE(*st.disk_free_bytes, *st.disk_total_bytes);
+  EXPECT_FALSE(st.outbox_depth);
+  EXPECT_FALSE(st.cycle_uptime_s);
+  EXPECT_EQ(st.watchdog, "");
+  EXPECT_FALSE(OfflineControl().status().disk_free_bytes) << "no data directory given";
 }

@@ -1,4 +1,5 @@
-rgbdmon_test(firmware_cycle_test SOURCES cycle_test.cpp LIBS firmware_cycle board_sim)
+rgbdmon_test(firmware_cycle_test SOURCES cycle_test.cpp cycle_status_test.cpp LIBS firmware_cycle firmware_console board_sim)
+target_include_directories(firmware_cycle_test PRIVATE ${CMAKE_BINARY_DIR}/generated)  # firmware/version.hpp
 # The allocation test replaces malloc itself (glibc's __libc_malloc, to count an epoch's
 # calls): under ASan the allocator must be ASan's, so the sanitizer build leaves it out (it
 # crashed there already when gtest listed its tests after linking).

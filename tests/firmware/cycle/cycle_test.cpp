@@ -11,6 +11,7 @@
 #include "hal/geocom/codec/geocom_rpc.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
+#include "tests/firmware/cycle/no_broker.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/firmware/cycle/stored_events.hpp"
 #include "tests/hal/common/temp_dir.hpp"
@@ -154,19 +155,7 @@ TEST(EpochCycle, CorruptedGeoComReplyIsRetriedByTheNextPing) {
 
 namespace {
 
-// A broker that cannot be reached: every connect fails.
-class NoBroker final : public hal::tls::SecureChannel {
- public:
-  hal::tls::TlsStatus connect(std::string_view host, uint16_t, int) override {
-    return core::fail(hal::tls::TlsError::Connect, std::string(host) + ": unreachable (test)");
-  }
-  hal::tls::TlsStatus write(std::span<const uint8_t>) override { return core::fail(hal::tls::TlsError::Connect, "closed"); }
-  hal::tls::TlsResult<size_t> read(std::span<uint8_t>, int) override { return core::fail(hal::tls::TlsError::Connect, "closed"); }
-  void close() override {}
-  bool is_open() const override { return false; }
-  uint64_t wire_bytes_sent() const override { return 0; }
-  uint64_t wire_bytes_received() const override { return 0; }
-};
+using rgbdmon_test::NoBroker;
 
 namespace fs = std::filesystem;
 using namespace firmware;

@@ -18,6 +18,7 @@
 #include "board/sim/sim_board.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
+#include "tests/firmware/cycle/no_broker.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/hal/common/temp_dir.hpp"
 
@@ -362,21 +363,7 @@ TEST(DeviceFaults, ClockJumpsBackAcrossARestart) {
   EXPECT_EQ(after.events_with("(the clock went back)"), 1) << "only the first epoch after the jump";
 }
 
-// A broker that cannot be reached: every connect fails (so records are deferred).
-class NoBroker final : public hal::tls::SecureChannel {
- public:
-  int connects = 0;
-  hal::tls::TlsStatus connect(std::string_view host, uint16_t, int) override {
-    ++connects;
-    return core::fail(hal::tls::TlsError::Connect, std::string(host) + ": unreachable (test)");
-  }
-  hal::tls::TlsStatus write(std::span<const uint8_t>) override { return core::fail(hal::tls::TlsError::Connect, "closed"); }
-  hal::tls::TlsResult<size_t> read(std::span<uint8_t>, int) override { return core::fail(hal::tls::TlsError::Connect, "closed"); }
-  void close() override {}
-  bool is_open() const override { return false; }
-  uint64_t wire_bytes_sent() const override { return 0; }
-  uint64_t wire_bytes_received() const override { return 0; }
-};
+using rgbdmon_test::NoBroker;
 
 // Records deferred before the clock went back must not wait for the clock to catch up.
 TEST(DeviceFaults, ClockJumpBackDoesNotStrandDeferredRecords) {

@@ -23,7 +23,11 @@ namespace {
 
 class NullControl final : public ApplianceControl {
  public:
-  ApplianceStatus status() override { return {"sleeping", std::nullopt, ""}; }
+  ApplianceStatus status() override {
+    ApplianceStatus s;
+    s.state = "sleeping";
+    return s;
+  }
   core::Result<EpochOutcome, ControlError> run_epoch() override { return core::fail(ControlError::Busy, "test"); }
   core::Result<std::vector<LvdtValue>, ControlError> read_lvdt() override { return std::vector<LvdtValue>{}; }
   core::Result<InstrumentInfo, ControlError> ping_instrument() override {
