@@ -62,20 +62,20 @@ core::Status<DeviceError> SimBoard::start() {
   geocom_ = std::make_unique<hal::geocom::sim::SimGeoComDevice>((dev_dir_ / "geocom").string(), scene);
   // Every configured channel on one simulated bus, each channel its own driver.
   const std::chrono::milliseconds lvdt_timeout = hal::lvdt::ModbusLvdtConfig{}.timeout;  // the driver's default, as before
-  std::array<hal::lvdt::SimLvdtConfig, hal::lvdt::kMaxChannels> sim_channels{};
+  std::array<hal::lvdt::sim::SimLvdtConfig, hal::lvdt::kMaxChannels> sim_channels{};
   lvdt_count_ = 0;
   for (const auto& ch : settings_.lvdt.channels) {
     if (lvdt_count_ == lvdt_.size()) return core::fail(DeviceError::BadConfig, "[lvdt] channel: too many channels");
     auto mc = hal::lvdt::modbus_channel_config(ch, lvdt_timeout);
     if (!mc) return mc.error();
     lvdt_config_[lvdt_count_] = *mc;
-    sim_channels[lvdt_count_++] = hal::lvdt::sim_channel_for(*mc);
+    sim_channels[lvdt_count_++] = hal::lvdt::sim::sim_channel_for(*mc);
   }
   auto ls = hal::lvdt::lvdt_serial_config(settings_.lvdt);
   if (!ls) return ls.error();
-  lvdt_dev_ = std::make_unique<hal::lvdt::SimModbusLvdt>(
-      (dev_dir_ / "lvdt").string(), std::span<const hal::lvdt::SimLvdtConfig>(sim_channels.data(), lvdt_count_),
-      hal::lvdt::SimLineFraming{ls->parity, ls->stop_bits});
+  lvdt_dev_ = std::make_unique<hal::lvdt::sim::SimModbusLvdt>(
+      (dev_dir_ / "lvdt").string(), std::span<const hal::lvdt::sim::SimLvdtConfig>(sim_channels.data(), lvdt_count_),
+      hal::lvdt::sim::SimLineFraming{ls->parity, ls->stop_bits});
   if (auto st = geocom_->start(); !st) return st;
   if (auto st = lvdt_dev_->start(); !st) return st;
 

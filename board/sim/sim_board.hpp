@@ -18,14 +18,14 @@
 #include "board/common/board_settings.hpp"
 #include "board/sim/sim_exporting_station.hpp"
 #include "board/sim/sim_power_line.hpp"
-#include "hal/clock/sim_clock.hpp"
+#include "hal/clock/sim/sim_clock.hpp"
 #include "hal/import/bundle_importer.hpp"
 #include "hal/geocom/geocom_instrument.hpp"
 #include "hal/lvdt/modbus_lvdt.hpp"
 #include "hal/serial/termios_serial_port.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/geocom/sim/sim_geocom_device.hpp"
-#include "hal/simline/sim_gpio.hpp"
+#include "hal/gpio/sim/sim_gpio.hpp"
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 
 namespace board::sim {
@@ -61,11 +61,11 @@ class SimBoard final : public board::common::Board {
   static board::common::BoardMaker maker(SimBoardOptions options);
 
   hal::geocom::sim::SimGeoComDevice& geocom() { return *geocom_; }
-  hal::lvdt::SimModbusLvdt& lvdt_device() { return *lvdt_dev_; }
-  hal::simline::SimGpioChip& gpio() { return chip_; }
+  hal::lvdt::sim::SimModbusLvdt& lvdt_device() { return *lvdt_dev_; }
+  hal::gpio::sim::SimGpioChip& gpio() { return chip_; }
   SimExportingStation& station() { return *station_; }
   hal::sim::Simulator& simulator() { return *sim_; }
-  hal::clock::SimClock& schedule_clock() { return sim_clock_; }
+  hal::clock::sim::SimClock& schedule_clock() { return sim_clock_; }
   const std::filesystem::path& import_dir() const { return import_dir_; }
 
  private:
@@ -73,11 +73,11 @@ class SimBoard final : public board::common::Board {
   SimBoardOptions opt_;
   std::filesystem::path dev_dir_, import_dir_, store_dir_;
   hal::clock::SteadyClock steady_;
-  hal::clock::SimClock sim_clock_;
+  hal::clock::sim::SimClock sim_clock_;
   std::unique_ptr<hal::sim::Simulator> sim_;
   std::unique_ptr<hal::geocom::sim::SimGeoComDevice> geocom_;
-  std::unique_ptr<hal::lvdt::SimModbusLvdt> lvdt_dev_;
-  hal::simline::SimGpioChip chip_;
+  std::unique_ptr<hal::lvdt::sim::SimModbusLvdt> lvdt_dev_;
+  hal::gpio::sim::SimGpioChip chip_;
   std::unique_ptr<hal::serial::TermiosSerialPort> geocom_port_, lvdt_port_;
   std::unique_ptr<hal::geocom::GeoComInstrument> instrument_;
   std::array<hal::lvdt::ModbusLvdtConfig, hal::lvdt::kMaxChannels> lvdt_config_{};
@@ -85,7 +85,7 @@ class SimBoard final : public board::common::Board {
   size_t lvdt_count_ = 0;
   std::unique_ptr<SimExportingStation> station_;
   std::unique_ptr<SimPowerLine> power_;
-  std::optional<hal::simline::SimGpioLine> alarm_;
+  std::optional<hal::gpio::sim::SimGpioLine> alarm_;
   std::unique_ptr<hal::import::BundleImporter> importer_;
 };
 

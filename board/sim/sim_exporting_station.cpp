@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 using hal::instrument::InstrumentError;
 
 SimExportingStation::SimExportingStation(hal::instrument::MultiStation& driver, hal::sim::Simulator& sim,
-                                         hal::lvdt::SimModbusLvdt& lvdt, fs::path export_dir,
+                                         hal::lvdt::sim::SimModbusLvdt& lvdt, fs::path export_dir,
                                          hal::geocom::sim::SimGeoComDevice* image_card)
     : driver_(driver), sim_(sim), lvdt_(lvdt), export_dir_(std::move(export_dir)), card_(image_card) {}
 

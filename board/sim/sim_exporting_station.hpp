@@ -20,7 +20,7 @@ namespace board::sim {
 
 class SimExportingStation final : public hal::instrument::MultiStation {
  public:
-  SimExportingStation(hal::instrument::MultiStation& driver, hal::sim::Simulator& sim, hal::lvdt::SimModbusLvdt& lvdt,
+  SimExportingStation(hal::instrument::MultiStation& driver, hal::sim::Simulator& sim, hal::lvdt::sim::SimModbusLvdt& lvdt,
                       std::filesystem::path export_dir, hal::geocom::sim::SimGeoComDevice* image_card = nullptr);
 
   void set_load_step(int index) { step_ = index; }
@@ -66,7 +66,7 @@ class SimExportingStation final : public hal::instrument::MultiStation {
  private:
   hal::instrument::MultiStation& driver_;
   hal::sim::Simulator& sim_;
-  hal::lvdt::SimModbusLvdt& lvdt_;  // every channel reads the beam's LVDT
+  hal::lvdt::sim::SimModbusLvdt& lvdt_;  // every channel reads the beam's LVDT
   std::filesystem::path export_dir_;
   hal::geocom::sim::SimGeoComDevice* card_;
   int step_ = 0;

@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <system_error>
 
+#include "core/common/iso_time.hpp"
 #include "core/io/e57_reader.hpp"
 #include "core/io/point_cloud.hpp"
 
@@ -18,15 +18,6 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string safe(std::string_view s) { return core::safe_file_name(std::string(s)); }
-
-std::string iso_time(double unix_seconds) {
-  const std::time_t t = static_cast<std::time_t>(std::floor(unix_seconds));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 
 }  // namespace
@@ -108,7 +99,7 @@ IoResult<E57BundleResult> e57_to_bundles(const fs::path& e57, const fs::path& ou
     EpochMeta meta;
     meta.dir = partial;
     meta.epoch = name;
-    meta.time = iso_time(im->time_gps >= 0 ? im->time_gps + 315964800.0 - 18.0 : mtime);
+    meta.time = core::iso_utc(std::int64_t(std::floor(im->time_gps >= 0 ? im->time_gps + 315964800.0 - 18.0 : mtime))).text;
     meta.station = info->scans[0].pose.translation;
     meta.image_file = partial / (im->image.png ? "image.png" : "image.jpg");
     meta.scan_file = partial / "scan.ply";

@@ -10,6 +10,7 @@
 
 #include "core/common/result.hpp"
 #include "firmware/config/config.hpp"
+#include "firmware/console/lvdt_state.hpp"
 
 namespace firmware::console {
 
@@ -47,8 +48,11 @@ struct EpochOutcome {
 
 struct LvdtValue {
   std::string id;
-  std::optional<double> mm;  // absent when the state is not "ok"
-  std::string state;         // "ok", "no probe", "out of range"
+  std::optional<double> mm;             // present only when the state is Ok
+  LvdtState state = LvdtState::Error;
+  std::string detail;                   // Timeout and Error: the driver's message
+  // "ok", "no probe", "timeout: <detail>" ...: what the console shows for the state.
+  std::string state_text() const { return detail.empty() ? to_string(state) : to_string(state) + (": " + detail); }
 };
 
 struct InstrumentInfo {

@@ -201,7 +201,7 @@ void ConsoleSession::lvdt_read(const Tokens&, TextOut& o) {
   if (!control_ok(r, "lvdt read", o)) return;
   if (r->empty()) return o.line("no LVDT configured");
   for (const auto& v : *r)
-    o.field(v.id, v.mm && v.state == "ok" ? strprintf("%.3f mm", *v.mm) : v.state);
+    o.field(v.id, v.mm && v.state == LvdtState::Ok ? strprintf("%.3f mm", *v.mm) : v.state_text());
 }
 
 void ConsoleSession::instrument_ping(const Tokens&, TextOut& o) {

@@ -134,8 +134,8 @@ std::vector<console::SelfTestItem> CycleControl::self_test() {
   std::string states;
   if (lvdt)
     for (const auto& v : *lvdt) {
-      all_ok = all_ok && v.state == "ok";
-      states += (states.empty() ? "" : ", ") + (lvdt->size() > 1 ? v.id + " " : std::string()) + v.state;
+      all_ok = all_ok && v.state == console::LvdtState::Ok;
+      states += (states.empty() ? "" : ", ") + (lvdt->size() > 1 ? v.id + " " : std::string()) + v.state_text();
     }
   items.push_back({"lvdt", all_ok, lvdt ? states : lvdt.message()});
   return items;

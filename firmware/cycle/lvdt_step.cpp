@@ -8,8 +8,11 @@ using hal::lvdt::SensorError;
 
 namespace {
 
-const char* state_of(SensorError e) {
-  return e == SensorError::NoProbe ? "no probe" : e == SensorError::OverRange ? "out of range" : "error";
+using console::LvdtState;
+
+// The event's word for a channel's fault (a timeout is an "error" there, with its message).
+LvdtState state_of(SensorError e) {
+  return e == SensorError::NoProbe ? LvdtState::NoProbe : e == SensorError::OverRange ? LvdtState::OutOfRange : LvdtState::Error;
 }
 
 }  // namespace
@@ -37,7 +40,7 @@ StepStatus LvdtStep::run(StepContext& c) {
       return;
     }
     // A channel's fault leaves its value empty with a named warning; the epoch stays ok.
-    c.event(storage::EventLevel::Warn, "lvdt: " + c.dev.lvdt[i].id + " " + state_of(r.code()) + ": " + r.message());
+    c.event(storage::EventLevel::Warn, "lvdt: " + c.dev.lvdt[i].id + " " + to_string(state_of(r.code())) + ": " + r.message());
   });
   // The appliance's own readings replace the bundle's: never a number without a valid state.
   for (size_t i = 0; i < c.dev.lvdt_count; ++i)
@@ -56,11 +59,12 @@ core::Result<std::vector<console::LvdtValue>, ControlError> LvdtStep::read_for_c
     out[i].id = c.dev.lvdt[i].id;
     if (r) {
       out[i].mm = r->mm;
-      out[i].state = "ok";
+      out[i].state = LvdtState::Ok;
     } else if (r.code() == SensorError::NoProbe || r.code() == SensorError::OverRange) {
       out[i].state = state_of(r.code());
     } else {
-      out[i].state = (r.code() == SensorError::Timeout ? "timeout: " : "error: ") + r.message();
+      out[i].state = r.code() == SensorError::Timeout ? LvdtState::Timeout : LvdtState::Error;
+      out[i].detail = r.message();
       ++failed;
       if (!first_error)
         first_error = fail(r.code() == SensorError::Timeout ? ControlError::Timeout : ControlError::Device, r.message());

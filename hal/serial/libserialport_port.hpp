@@ -2,7 +2,7 @@
 // LibSerialPort: SerialPort on libserialport (sigrok; Debian libserialport-dev 0.1.1).
 // The path may be a symlink (/dev/serial/by-id/...): it is resolved at every (re)open.
 // libserialport 0.1.1 cannot open pseudo-terminals by itself (no sysfs entry, no modem
-// lines); the pty tests link tests/hal/common/pty_serial_shim.cpp for that.
+// lines); the pty tests link tests/support/pty_serial_shim.cpp for that.
 // Reconnects by itself: an I/O error or hang-up closes the port; the next read/write then
 // tries to reopen it with exponential backoff (SerialConfig::reopen_backoff_min..max),
 // blocking at most for that call's timeout and trying at least once (at the latest at its

@@ -2,12 +2,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
 
+#include "core/common/iso_time.hpp"
 #include "core/common/strings.hpp"
 #include "core/io/epoch_bundle.hpp"
 #include "core/io/json.hpp"
@@ -24,7 +24,7 @@ using core::geometry::Vec3;
 
 namespace {
 
-constexpr std::time_t kFirstEpochTime = 1780300800;  // 2026-06-01T08:00:00Z; one epoch per hour
+constexpr std::int64_t kFirstEpochTime = 1780300800;  // 2026-06-01T08:00:00Z; one epoch per hour
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -214,12 +214,7 @@ core::Result<EpochReport, SimError> Simulator::write_epoch(int index, const fs::
   core::io::EpochMeta meta;
   meta.dir = dir;
   meta.epoch = strprintf("%02d", serial);
-  const std::time_t t = kFirstEpochTime + 3600 * std::time_t(serial);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char when[32];
-  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  meta.time = when;
+  meta.time = core::iso_utc(kFirstEpochTime + 3600 * std::int64_t(serial)).text;
   meta.station = cfg_.origin;
   meta.image_file = image_file;
   meta.scan_file = scan_file;

@@ -15,7 +15,7 @@
 
 #include "core/io/mapped_file.hpp"
 #include "core/io/point_cloud.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 

@@ -22,7 +22,7 @@
 #include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -31,6 +31,9 @@ using namespace firmware;
 
 constexpr std::int64_t kAfter2038 = 2240611200;  // 2041-01-01T00:00:00Z, > 2^31 - 1
 
+// Formats with gmtime_r + strftime itself rather than core::iso_utc (the one helper the
+// code uses): an independent check of the libc under the helper, so that a helper that
+// went wrong on a 32-bit time_t could not agree with itself.
 TEST(Time64, LibcFormatsAndParsesTimesAfter2038) {
   const std::time_t t = std::time_t(kAfter2038);
   std::tm tm{};
@@ -68,20 +71,10 @@ TEST(Time64, EpochCycleStampsEpochsAfter2038) {
   storage::RawRing ring;
   ASSERT_TRUE(db.open(data / "rgbdmon.db"));
   ASSERT_TRUE(ring.open(data / "raw", 64u << 20, 32));
-  board::sim::SimBoardOptions opt;
-  opt.scan_points = 40000;
-  opt.reply_timeout = std::chrono::milliseconds(200);
-  opt.retries = 0;
-  board::sim::SimBoard board(firmware::config::board_settings(cfg), data, opt);
+  board::sim::SimBoard board(firmware::config::board_settings(cfg), data, rgbdmon_test::quick_board_options());
   auto bs = board.start();
   ASSERT_TRUE(bs) << bs.message();
-  cycle::CycleSettings settings;
-  settings.instrument = std::chrono::milliseconds(2000);
-  settings.ping_attempts = 3;
-  settings.acquire = std::chrono::milliseconds(20000);
-  settings.power_settle = std::chrono::milliseconds(20);
-  settings.reports = false;
-  cycle::EpochCycle cyc(cfg, board.devices(), db, ring, data, settings);
+  cycle::EpochCycle cyc(cfg, board.devices(), db, ring, data, rgbdmon_test::quick_cycle_settings());
   const auto clock_zero = std::chrono::duration_cast<std::chrono::seconds>(board.schedule_clock().now().time_since_epoch());
   cyc.set_time_base(kAfter2038 - clock_zero.count());
   auto cs = cyc.start();

@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "core/io/point_cloud.hpp"
-#include "tests/hal/common/read_text.hpp"
+#include "tests/support/read_text.hpp"
 
 namespace fs = std::filesystem;
 

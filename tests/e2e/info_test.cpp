@@ -14,7 +14,7 @@
 
 #include "core/io/json.hpp"
 #include "hal/sim/simulator.hpp"
-#include "tests/hal/common/read_text.hpp"
+#include "tests/support/read_text.hpp"
 
 namespace fs = std::filesystem;
 using core::io::JsonValue;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "hal/sim/simulator.hpp"
-#include "tests/hal/common/read_text.hpp"
+#include "tests/support/read_text.hpp"
 
 namespace rgbdmon_test {
 

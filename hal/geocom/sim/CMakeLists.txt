@@ -1,1 +1,1 @@
-rgbdmon_module(hal_geocom_sim DEPS hal_geocom_codec hal_simline)
+rgbdmon_module(hal_geocom_sim DEPS hal_geocom_codec hal_serial_sim)

@@ -40,7 +40,7 @@ double angular_gap(double hz1, double v1, double hz2, double v2) {
 }  // namespace
 
 SimGeoComDevice::SimGeoComDevice(std::string link_path, SimGeoComScene scene)
-    : simline::SimSerialDevice(std::move(link_path)), scene_(std::move(scene)) {}
+    : serial::sim::SimSerialDevice(std::move(link_path)), scene_(std::move(scene)) {}
 
 SimGeoComDevice::~SimGeoComDevice() {
   stop();  // no more faults: the device thread is the one that starts reopen_

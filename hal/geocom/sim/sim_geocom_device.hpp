@@ -47,7 +47,7 @@
 
 #include "hal/geocom/codec/geocom_parser.hpp"
 #include "hal/geocom/codec/geocom_request.hpp"
-#include "hal/simline/sim_serial_device.hpp"
+#include "hal/serial/sim/sim_serial_device.hpp"
 
 namespace hal::geocom::sim {
 
@@ -74,7 +74,7 @@ struct SimFtrCard {
   int device = 4;  // the FTR_DEVICETYPE the images are on (4 = SD card)
 };
 
-class SimGeoComDevice final : public simline::SimSerialDevice {
+class SimGeoComDevice final : public serial::sim::SimSerialDevice {
  public:
   SimGeoComDevice(std::string link_path, SimGeoComScene scene);
   ~SimGeoComDevice() override;

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <thread>
 
-namespace hal::lvdt {
+namespace hal::lvdt::sim {
 
 using core::protocol::FeedState;
 using core::protocol::ProtocolError;
@@ -177,4 +177,4 @@ void SimAsciiLvdt::on_byte(uint8_t b) {
   send(std::string_view(out, format_lvdt_line(r, out, sizeof out)));
 }
 
-}  // namespace hal::lvdt
+}  // namespace hal::lvdt::sim

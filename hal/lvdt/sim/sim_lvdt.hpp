@@ -32,11 +32,11 @@
 #include "hal/lvdt/displacement_sensor.hpp"
 #include "hal/lvdt/modbus_lvdt.hpp"
 #include "hal/serial/serial_port.hpp"
-#include "hal/simline/sim_serial_device.hpp"
+#include "hal/serial/sim/sim_serial_device.hpp"
 
-namespace hal::lvdt {
+namespace hal::lvdt::sim {
 
-using simline::SimSerialDevice;
+using serial::sim::SimSerialDevice;
 
 struct SimLvdtConfig {  // one channel
   int channel = 1;                   // ASCII only: <n> of "LVDT<n>"
@@ -127,4 +127,4 @@ class SimAsciiLvdt final : public SimSerialDevice {
   size_t len_ = 0;
 };
 
-}  // namespace hal::lvdt
+}  // namespace hal::lvdt::sim

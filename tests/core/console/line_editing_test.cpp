@@ -38,13 +38,16 @@ constexpr const char* kDown = "\x1b[B";
 
 }  // namespace
 
-void* operator new(size_t n) {
+// The counting replacements are never inlined: g++ 12 inlines them otherwise and then sees
+// malloc's pointer reach operator delete (or operator new's reach free) in the callers, a
+// false -Wmismatched-new-delete. Out of line, callers pair new with delete only.
+__attribute__((noinline)) void* operator new(size_t n) {
   if (counting) ++allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 TEST(LineEditing, CursorKeysInsertInTheMiddleWithFewBytes) {
   auto e = with_prompt();

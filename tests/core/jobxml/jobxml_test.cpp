@@ -11,7 +11,7 @@
 
 #include "core/io/jobxml.hpp"
 #include "core/io/xml_reader.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 

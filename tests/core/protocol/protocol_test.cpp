@@ -1,5 +1,5 @@
 // core::protocol: what the device codecs share (CRCs). The codecs' own tests are in their
-// components: tests/hal/geocom (GeoCOM), tests/hal/lvdt (Modbus RTU, the ASCII LVDT line).
+// components: hal/geocom/test (GeoCOM), hal/lvdt/test (Modbus RTU, the ASCII LVDT line).
 #include <gtest/gtest.h>
 
 #include "core/protocol/crc16.hpp"

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,14 +23,15 @@
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/config/board_mapping.hpp"
 #include "board/linux/linux_board.hpp"
-#include "hal/sim/simulator.hpp"
+#include "hal/sim/test/small_epoch.hpp"
 #include "hal/geocom/sim/sim_geocom_device.hpp"
-#include "hal/simline/sim_gpio.hpp"
+#include "hal/gpio/sim/sim_gpio.hpp"
 #include "hal/lvdt/sim/sim_lvdt.hpp"
 #include "hal/systemd/sd_notifier.hpp"
-#include "tests/hal/common/notify_listener.hpp"
-#include "tests/hal/common/read_text.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/firmware/cycle/sim_config.hpp"
+#include "tests/support/notify_listener.hpp"
+#include "tests/support/read_text.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -38,12 +40,12 @@ using namespace firmware;
 using board::linux::LinuxBoard;
 
 // The board's GPIO lines from a simulated chip instead of libgpiod.
-LinuxBoard::LineOpener sim_lines(hal::simline::SimGpioChip& chip) {
+LinuxBoard::LineOpener sim_lines(hal::gpio::sim::SimGpioChip& chip) {
   return [&chip](const std::string& name,
                  hal::gpio::Direction d) -> core::Result<std::unique_ptr<hal::gpio::GpioLine>, hal::device::DeviceError> {
     auto l = chip.line(name, d);
     if (!l) return l.error();
-    return std::unique_ptr<hal::gpio::GpioLine>(std::make_unique<hal::simline::SimGpioLine>(std::move(*l)));
+    return std::unique_ptr<hal::gpio::GpioLine>(std::make_unique<hal::gpio::sim::SimGpioLine>(std::move(*l)));
   };
 }
 
@@ -72,25 +74,14 @@ firmware::config::Config board_config(const fs::path& dir) {
 }
 
 // The instrument's export of one epoch, already in the import directory.
-void export_epoch(const fs::path& to) {
-  hal::sim::SimConfig sc;
-  sc.width = 320;
-  sc.height = 240;
-  sc.pixel_angle_arcsec = 18.3 * 2592 / 320;
-  sc.scan_points = 6000;
-  sc.supersample = 1;
-  sc.loads_mm = {0};
-  ASSERT_TRUE(hal::sim::Simulator::validate(sc));
-  hal::sim::Simulator simulator(sc);
-  ASSERT_TRUE(simulator.write_epoch(0, to));
-}
+void export_epoch(const fs::path& to) { ASSERT_TRUE(rgbdmon_test::write_small_epoch(to, 6000)); }
 
 // The simulated instrument and LVDT behind ptys at <dir>/geocom and <dir>/lvdt.
 struct Devices {
   hal::geocom::sim::SimGeoComDevice geocom;
-  hal::lvdt::SimModbusLvdt lvdt;
+  hal::lvdt::sim::SimModbusLvdt lvdt;
   Devices(const fs::path& dir, const firmware::config::Config& c)
-      : geocom((dir / "geocom").string(), scene(c)), lvdt((dir / "lvdt").string(), hal::lvdt::SimLvdtConfig{}) {
+      : geocom((dir / "geocom").string(), scene(c)), lvdt((dir / "lvdt").string(), hal::lvdt::sim::SimLvdtConfig{}) {
     EXPECT_TRUE(geocom.start());
     EXPECT_TRUE(lvdt.start());
   }
@@ -111,7 +102,7 @@ TEST(LinuxBoard, RunsTheEpochCycleOnTheBoardFilesDevices) {
   Devices sim(dir, cfg);
   sim.lvdt.state().set(2.5);
 
-  hal::simline::SimGpioChip chip({"INSTR_PWR"});
+  hal::gpio::sim::SimGpioChip chip({"INSTR_PWR"});
   LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(chip));
   auto st = board.start();
   ASSERT_TRUE(st) << st.message();
@@ -198,30 +189,25 @@ TEST(LinuxBoard, WiresEveryLvdtChannelOnOneLine) {
   fs::create_directories(data);
   auto cfg = board_config(dir);
   cfg.lvdt.framing = "8O1";
-  cfg.lvdt.channels = {cfg.lvdt.key_channel("WEST"), cfg.lvdt.key_channel("MID"), cfg.lvdt.key_channel("EAST")};
-  cfg.lvdt.channels[1].address = 2;
-  cfg.lvdt.channels[1].function = 4;
-  cfg.lvdt.channels[1].type = "int16";
-  cfg.lvdt.channels[1].scale = 0.001;
-  cfg.lvdt.channels[2].address = 3;
+  rgbdmon_test::three_lvdt_channels(cfg.lvdt);
   cfg.lvdt.channels[2].type = "uint16";
   cfg.lvdt.channels[2].scale = 0.01;
   cfg.lvdt.channels[2].offset = -10;
   cfg.lvdt.channels[2].status_register = "no";
   hal::geocom::sim::SimGeoComDevice geocom((dir / "geocom").string(), Devices::scene(cfg));
   ASSERT_TRUE(geocom.start());
-  std::array<hal::lvdt::SimLvdtConfig, 3> channels{};
+  std::array<hal::lvdt::sim::SimLvdtConfig, 3> channels{};
   channels[0] = {.slave = 1};
   channels[1] = {.slave = 2, .type = hal::lvdt::DataType::Int16, .scale = 0.001};
   channels[2] = {.slave = 3, .type = hal::lvdt::DataType::Uint16, .scale = 0.01, .offset = -10,
                  .status_register = false};
-  hal::lvdt::SimModbusLvdt bus((dir / "lvdt").string(), channels,
-                               hal::lvdt::SimLineFraming{hal::serial::Parity::Odd, 1});
+  hal::lvdt::sim::SimModbusLvdt bus((dir / "lvdt").string(), channels,
+                               hal::lvdt::sim::SimLineFraming{hal::serial::Parity::Odd, 1});
   ASSERT_TRUE(bus.start());
   const double want[] = {1.25, -3.5, 2.75};
   for (size_t i = 0; i < 3; ++i) bus.state(i).set(want[i]);
 
-  hal::simline::SimGpioChip chip({"INSTR_PWR"});
+  hal::gpio::sim::SimGpioChip chip({"INSTR_PWR"});
   {
     LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(chip));
     auto st = board.start();
@@ -261,7 +247,7 @@ TEST(LinuxBoard, OptionalLinesWatchdogAndRtcWakeAlarm) {
   Devices sim(dir, cfg);
   sim.lvdt.state().set(1.25);
   {
-    hal::simline::SimGpioChip sim_chip({"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"});
+    hal::gpio::sim::SimGpioChip sim_chip({"INSTR_PWR", "SENSOR_PWR", "STATUS_LED", "ALARM_OUT", "WAKE_IN"});
     auto* chip = &sim_chip;
     LinuxBoard board(firmware::config::board_settings(cfg), data, sim_lines(sim_chip));
     // systemd's watchdog (WatchdogSec=30) beside the board's: kicked wherever the board's is.
@@ -461,8 +447,9 @@ TEST(LinuxBoard, RunCommandExitsNonZeroWithOneLineNamingTheDevice) {
   EXPECT_NE(out.find(tmp.file("ttyNOTHERE")), std::string::npos) << out;
 }
 
-// The product carries no simulator: no symbol of the scene renderer (hal::sim), the
-// simulated devices (hal::simline) or the sim board (board::sim); `simulate` and the sim
+// The product carries no simulator: no symbol of the scene renderer (hal::sim), of a
+// component's simulated side (hal::<device>::sim: serial, gpio, clock, lvdt, geocom) or of
+// the sim board (board::sim), nor of any other namespace named sim; `simulate` and the sim
 // board are rgbdmon-sim's.
 TEST(ProductBinary, CarriesNoSimulator) {
   auto [version, rc] = rgbdmon("--version");
@@ -470,12 +457,21 @@ TEST(ProductBinary, CarriesNoSimulator) {
   auto [syms, nm_rc] = shell("nm -C --defined-only " RGBDMON_BINARY_DIR "/bin/rgbdmon");
   if (nm_rc != 0) GTEST_SKIP() << "nm cannot read the binary: " << syms.substr(0, 200);
   EXPECT_GT(std::count(syms.begin(), syms.end(), '\n'), 1000) << "not stripped: nm lists its symbols";
-  for (const char* ns : {"hal::sim::", "hal::simline::", "board::sim::"})
+  for (const char* ns : {"hal::sim::", "hal::serial::sim::", "hal::gpio::sim::", "hal::clock::sim::",
+                         "hal::lvdt::sim::", "hal::geocom::sim::", "board::sim::"})
     EXPECT_EQ(syms.find(ns), std::string::npos) << "bin/rgbdmon defines " << ns << " symbols";
+  for (size_t at = syms.find("sim::"); at != std::string::npos; at = syms.find("sim::", at + 1)) {
+    const char before = at == 0 ? ' ' : syms[at - 1];
+    if (std::isalnum(static_cast<unsigned char>(before)) || before == '_') continue;  // e.g. "optim::"
+    const size_t bol = syms.rfind('\n', at) + 1;
+    ADD_FAILURE() << "bin/rgbdmon defines a sim symbol: " << syms.substr(bol, syms.find('\n', at) - bol);
+  }
   auto [sim_syms, sim_rc] = shell("nm -C --defined-only " RGBDMON_BINARY_DIR "/bin/rgbdmon-sim");
   ASSERT_EQ(sim_rc, 0);
-  EXPECT_NE(sim_syms.find("hal::sim::Simulator"), std::string::npos);
-  EXPECT_NE(sim_syms.find("board::sim::SimBoard"), std::string::npos);
+  for (const char* sym : {"hal::sim::Simulator", "board::sim::SimBoard", "hal::serial::sim::SimSerialDevice",
+                          "hal::gpio::sim::SimGpioChip", "hal::lvdt::sim::SimModbusLvdt",
+                          "hal::geocom::sim::SimGeoComDevice"})
+    EXPECT_NE(sim_syms.find(sym), std::string::npos) << "bin/rgbdmon-sim lacks " << sym;
 
   auto [simulate, rc2] = rgbdmon("simulate --help");
   EXPECT_EQ(rc2, 2) << simulate;

@@ -18,6 +18,7 @@
 #include "firmware/console/pin_file.hpp"
 #include "firmware/console/pin_store.hpp"
 #include "temp_dir.hpp"
+#include "tests/firmware/console/console_site.hpp"
 
 using namespace firmware::console;
 using namespace firmware;
@@ -46,7 +47,7 @@ class FakeControl final : public ApplianceControl {
     return EpochOutcome{id.value(), "900 features, max dh 0.90 mm, no alarm"};
   }
   core::Result<std::vector<LvdtValue>, ControlError> read_lvdt() override {
-    return std::vector<LvdtValue>{{"LVDT1", 3.841, "ok"}, {"LVDT2", std::nullopt, "no probe"}};
+    return std::vector<LvdtValue>{{"LVDT1", 3.841, LvdtState::Ok, ""}, {"LVDT2", std::nullopt, LvdtState::NoProbe, ""}};
   }
   core::Result<InstrumentInfo, ControlError> ping_instrument() override {
     return core::fail(ControlError::Timeout, "no answer within 3000 ms");
@@ -59,7 +60,7 @@ class FakeControl final : public ApplianceControl {
   void config_changed(const firmware::config::Config&) override { ++config_changes; }
 };
 
-const char* kSite = R"(# site file of the console test
+const char* kSections = R"(# site file of the console test
 [appliance]
 id = pty-test
 data_dir = DATA
@@ -69,32 +70,8 @@ point = CP2 4 5 6
 [alarm]
 # the limit that config set changes
 dh_limit_mm = 5.0
-[capacities]
-image_width = 640
-image_height = 480
-scan_points = 10000
-features = 1000
-[instrument]
-path = /dev/null
-[lvdt]
-path = /dev/null
-[gpio]
-instrument_power = A
-sensor_power = B
-status_led = C
-alarm_out = D
-wake_in = E
-[console]
-pin_file = DATA/console.pin
-pin_attempts = 3
-pin_lockout_s = 300
-line_max = 60
 )";
-
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
-  return s;
-}
+const char* kConsoleKeys = "pin_attempts = 3\npin_lockout_s = 300\nline_max = 60\n";
 
 class ConsolePty : public ::testing::Test {
  protected:
@@ -114,7 +91,7 @@ class ConsolePty : public ::testing::Test {
   int master = -1;
 
   void SetUp() override {
-    std::ofstream(site) << replace_all(kSite, "DATA", dir.path.string());
+    std::ofstream(site) << rgbdmon_test::console_site(kSections, kConsoleKeys, dir.path.string());
     ASSERT_TRUE(config.load("", site));
     ASSERT_TRUE(db.open(dir.path / storage::Storage::kFileName));
     ASSERT_TRUE(ring.open(dir.path / "raw", 1 << 20, 64));

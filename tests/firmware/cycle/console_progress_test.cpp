@@ -24,8 +24,9 @@
 #include "firmware/config/board_mapping.hpp"
 #include "firmware/console/console_server.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
+#include "tests/firmware/console/console_site.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -34,30 +35,7 @@ using namespace firmware;
 using Clock = std::chrono::steady_clock;
 
 // The console's own settings (the session reads its id and line length from here).
-const char* kSite = R"([appliance]
-id = progress-test
-data_dir = DATA
-[station]
-point = CP1 10 25 1.5
-[capacities]
-image_width = 648
-image_height = 486
-scan_points = 60000
-features = 5000
-[instrument]
-path = /dev/null
-[lvdt]
-path = /dev/null
-[gpio]
-instrument_power = A
-sensor_power = B
-status_led = C
-alarm_out = D
-wake_in = E
-[console]
-pin_file = DATA/console.pin
-line_max = 60
-)";
+const char* kSections = "[appliance]\nid = progress-test\ndata_dir = DATA\n[station]\npoint = CP1 10 25 1.5\n";
 
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
@@ -129,26 +107,17 @@ struct Rig {
     EXPECT_TRUE(ring.open(data / "raw", 64u << 20, 32));
     board::sim::SimBoardOptions opt;
     opt.loads_mm = {0, 2, 2, 2, 2};
-    opt.scan_points = 40000;
-    opt.reply_timeout = std::chrono::milliseconds(200);
-    opt.retries = 0;
-    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data, opt);
+    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data,
+                                                   rgbdmon_test::quick_board_options(opt));
     auto st = board->start();
     EXPECT_TRUE(st) << (st ? "" : st.message());
-    cycle::CycleSettings s;
-    s.instrument = std::chrono::milliseconds(2000);
-    s.ping_attempts = 3;
-    s.acquire = std::chrono::milliseconds(20000);
-    s.power_settle = std::chrono::milliseconds(20);
-    s.reports = false;
+    cycle::CycleSettings s = rgbdmon_test::quick_cycle_settings();
     s.progress = std::chrono::milliseconds(20);  // 1 s on the appliance: lines while a short sim step runs
     cycle = std::make_unique<cycle::EpochCycle>(cfg, board->devices(), db, ring, data, s);
     auto cs = cycle->start();
     EXPECT_TRUE(cs) << (cs ? "" : cs.message());
 
-    std::string site = kSite;
-    for (size_t p; (p = site.find("DATA")) != std::string::npos;) site.replace(p, 4, data.string());
-    std::ofstream(data / "site.conf") << site;
+    std::ofstream(data / "site.conf") << rgbdmon_test::console_site(kSections, "line_max = 60\n", data.string());
     auto loaded = config.load("", data / "site.conf");
     EXPECT_TRUE(loaded) << (loaded ? "" : loaded.message());
     guard = std::make_unique<core::console::PinGuard>([](std::string_view) { return false; }, 3, 300000,

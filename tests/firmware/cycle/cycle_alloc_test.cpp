@@ -20,7 +20,7 @@
 #include "firmware/config/board_mapping.hpp"
 #include "board/sim/sim_board.hpp"
 #include "tests/bench/alloc_counter.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 

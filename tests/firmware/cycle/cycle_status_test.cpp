@@ -17,7 +17,7 @@
 #include "firmware/version.hpp"
 #include "tests/firmware/cycle/no_broker.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 

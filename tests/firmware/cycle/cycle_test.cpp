@@ -15,7 +15,7 @@
 #include "tests/firmware/cycle/no_broker.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/firmware/cycle/stored_events.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -39,18 +39,11 @@ struct Rig {
     fs::create_directories(data);
     EXPECT_TRUE(db.open(data / "rgbdmon.db"));
     EXPECT_TRUE(ring.open(data / "raw", 64u << 20, 32));
-    opt.scan_points = 40000;
-    opt.reply_timeout = std::chrono::milliseconds(200);
-    opt.retries = 0;
-    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data, opt);
+    board = std::make_unique<board::sim::SimBoard>(firmware::config::board_settings(cfg), data,
+                                                   rgbdmon_test::quick_board_options(opt));
     auto st = board->start();
     EXPECT_TRUE(st) << (st ? "" : st.message());
-    cycle::CycleSettings s;
-    s.instrument = std::chrono::milliseconds(2000);
-    s.ping_attempts = 3;
-    s.acquire = std::chrono::milliseconds(20000);
-    s.power_settle = std::chrono::milliseconds(20);
-    s.reports = false;
+    cycle::CycleSettings s = rgbdmon_test::quick_cycle_settings();
     if (tune) tune(s);
     cycle = std::make_unique<cycle::EpochCycle>(cfg, board->devices(), db, ring, data, s);
     auto cs = cycle->start();
@@ -131,7 +124,7 @@ TEST(EpochCycle, LvdtWithoutProbeIsRecordedNeverANumber) {
   EXPECT_TRUE(r.has_event("no probe"));
   auto lv = r.cycle->read_lvdt();
   ASSERT_TRUE(lv);
-  EXPECT_EQ((*lv)[0].state, "no probe");
+  EXPECT_EQ((*lv)[0].state, firmware::console::LvdtState::NoProbe);
   EXPECT_FALSE((*lv)[0].mm.has_value());
 }
 
@@ -205,12 +198,7 @@ TEST(EpochCycle, EveryLvdtChannelIsRecordedAndAFaultyChannelIsAWarning) {
   fs::create_directories(data);
   auto cfg = small_config();
   cfg.lvdt.framing = "8N2";
-  cfg.lvdt.channels = {cfg.lvdt.key_channel("WEST"), cfg.lvdt.key_channel("MID"), cfg.lvdt.key_channel("EAST")};
-  cfg.lvdt.channels[1].address = 2;
-  cfg.lvdt.channels[1].function = 4;
-  cfg.lvdt.channels[1].type = "int16";
-  cfg.lvdt.channels[1].scale = 0.001;
-  cfg.lvdt.channels[2].address = 3;
+  rgbdmon_test::three_lvdt_channels(cfg.lvdt);
   cfg.lvdt.channels[2].type = "int32";
   cfg.lvdt.channels[2].word_order = "lsw_first";
   cfg.lvdt.channels[2].scale = 0.0001;
@@ -244,7 +232,7 @@ TEST(EpochCycle, EveryLvdtChannelIsRecordedAndAFaultyChannelIsAWarning) {
   ASSERT_EQ(lv->size(), 3u);
   for (size_t i = 0; i < 3; ++i) {
     EXPECT_EQ((*lv)[i].id, cfg.lvdt.channels[i].id);
-    EXPECT_EQ((*lv)[i].state, "ok");
+    EXPECT_EQ((*lv)[i].state, firmware::console::LvdtState::Ok);
     ASSERT_TRUE((*lv)[i].mm);
     EXPECT_NEAR(*(*lv)[i].mm, *first.record.lvdt_mm, 0.001) << (*lv)[i].id;  // all on the beam's LVDT
   }

@@ -15,7 +15,7 @@
 #include "board/sim/sim_board.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
 #include "tests/firmware/cycle/stored_events.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 

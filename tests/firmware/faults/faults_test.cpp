@@ -21,7 +21,7 @@
 #include "firmware/uplink/uplink.hpp"
 #include "tests/firmware/cycle/no_broker.hpp"
 #include "tests/firmware/cycle/sim_config.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -34,7 +34,7 @@ using hal::geocom::sim::GeoComFault;
 constexpr std::int64_t kTimeBase = 1796000000;  // 2026-11-29, the appliance's wall clock at start
 
 // These trials are about the whole-bundle export (an export cut short, a scan truncated);
-// the faults of the image download over FTR are in tests/firmware/cycle and tests/hal/geocom.
+// the faults of the image download over FTR are in tests/firmware/cycle and hal/geocom/test.
 firmware::config::Config small_config() {
   auto c = rgbdmon_test::small_sim_config("faults");
   c.instrument.image = "export";
@@ -313,7 +313,7 @@ TEST(DeviceFaults, LvdtOverRangeWrongReplyAndUnplugged) {
        "lvdt: LVDT1 out of range"},
       {"reply from another slave",
        [&](bool on) {
-         if (on) r.board->lvdt_device().set_fault(hal::lvdt::ModbusFault::WrongSlave, 1);
+         if (on) r.board->lvdt_device().set_fault(hal::lvdt::sim::ModbusFault::WrongSlave, 1);
        },
        "expected slave 1"},
       {"unplugged",

@@ -14,6 +14,7 @@
 #include "firmware/console/pin_file.hpp"
 #include "firmware/console/pin_store.hpp"
 #include "temp_dir.hpp"
+#include "tests/firmware/console/console_site.hpp"
 
 using namespace firmware::console;
 using namespace firmware;
@@ -39,39 +40,15 @@ class NullControl final : public ApplianceControl {
   void config_changed(const firmware::config::Config&) override {}
 };
 
-const char* kSite = R"([appliance]
-id = escape-test
-data_dir = DATA
-[station]
-point = CP1 1 2 3
-[capacities]
-image_width = 640
-image_height = 480
-scan_points = 10000
-features = 1000
-[instrument]
-path = /dev/null
-[lvdt]
-path = /dev/null
-[gpio]
-instrument_power = A
-sensor_power = B
-status_led = C
-alarm_out = D
-wake_in = E
-[console]
-pin_file = DATA/console.pin
-pin_attempts = 10
-pin_lockout_s = 5
-line_max = 200
-)";
+const char* kSections = "[appliance]\nid = escape-test\ndata_dir = DATA\n[station]\npoint = CP1 1 2 3\n";
+const char* kConsoleKeys = "pin_attempts = 10\npin_lockout_s = 5\nline_max = 200\n";
 
 }  // namespace
 
 TEST(ConsoleEscapes, ShellSyntaxNeverRunsAnything) {
   TempDir dir("console-escape");
   const fs::path site = dir.path / "rgbdmon.conf";
-  std::ofstream(site) << std::regex_replace(kSite, std::regex("DATA"), dir.path.string());
+  std::ofstream(site) << rgbdmon_test::console_site(kSections, kConsoleKeys, dir.path.string());
   ConfigEditor config;
   auto loaded = config.load("", site);
   ASSERT_TRUE(loaded) << loaded.message();
@@ -141,6 +118,9 @@ TEST(ConsoleEscapes, NoProductSourceRunsAProcess) {
     for (const auto& f : fs::recursive_directory_iterator(fs::path(RGBDMON_SOURCE_DIR) / top)) {
       const auto ext = f.path().extension();
       if (ext != ".cpp" && ext != ".hpp") continue;
+      // A device component's tests (hal/<device>/test/) are not product source: the LVDT's
+      // start a pymodbus peer with fork and exec.
+      if (f.path().parent_path().filename() == "test") continue;
       ++files;
       std::ifstream in(f.path());
       int n = 0;

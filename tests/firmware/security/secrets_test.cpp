@@ -13,7 +13,7 @@
 #include "firmware/console/pin_file.hpp"
 #include "hal/tls/mbedtls_channel.hpp"
 #include "temp_dir.hpp"
-#include "tests/hal/common/read_text.hpp"
+#include "tests/support/read_text.hpp"
 
 namespace fs = std::filesystem;
 

@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "broker_fixture.hpp"
-#include "tests/hal/common/read_text.hpp"
+#include "tests/support/read_text.hpp"
 #include "core/wire/geometry_codec.hpp"
 #include "core/wire/record_codec.hpp"
 

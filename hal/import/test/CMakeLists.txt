@@ -1,0 +1,1 @@
+rgbdmon_test(hal_import_test SOURCES bundle_importer_test.cpp jobxml_import_test.cpp e57_import_test.cpp LIBS hal_import hal_sim hal_clock_sim)

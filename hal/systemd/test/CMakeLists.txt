@@ -1,0 +1,1 @@
+rgbdmon_test(hal_systemd_test SOURCES sd_notifier_test.cpp LIBS hal_systemd hal_watchdog hal_clock hal_clock_sim)

@@ -1,0 +1,1 @@
+rgbdmon_test(hal_watchdog_test SOURCES watchdog_test.cpp LIBS hal_watchdog hal_clock hal_clock_sim)

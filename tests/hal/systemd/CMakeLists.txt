@@ -1,1 +1,0 @@
-rgbdmon_test(hal_systemd_test SOURCES sd_notifier_test.cpp LIBS hal_systemd hal_watchdog hal_clock)
