@@ -3,9 +3,6 @@
 // test binary and counted around them. (SQLite's own malloc is not operator new.)
 #include <gtest/gtest.h>
 
-// GCC flags free() of memory from the replaced operator new, which is malloc here.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -20,16 +17,18 @@ namespace {
 std::atomic<long> g_news{0};
 }
 
-void* operator new(std::size_t n) {
+// Never inlined (as in tests/core/console/line_editing_test.cpp): inlined, g++ 12 sees
+// malloc's pointer reach operator delete in the callers, a false -Wmismatched-new-delete.
+__attribute__((noinline)) void* operator new(std::size_t n) {
   ++g_news;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void* operator new[](std::size_t n) { return operator new(n); }
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete[](void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace firmware::storage;
 
