@@ -10,6 +10,7 @@ const char* to_string(PointFlag f) {
     case PointFlag::WeakMatch: return "weak_match";
     case PointFlag::IllConditioned: return "ill_conditioned";
     case PointFlag::NearEdge: return "near_edge";
+    case PointFlag::Warp: return "warp";
   }
   return "?";
 }

@@ -9,14 +9,15 @@
 namespace core::displacement {
 
 // Why a reported point's error model is known to be weak (the contract's `flag` column).
-// The values are the contract's vocabulary; EpochProcessor sets none yet (its integrity
-// checks reject: a subset over a depth edge is not reported), the evaluation tools count
-// flagged rows.
+// The values are the contract's vocabulary (docs/contract.md). EpochProcessor sets Warp (its
+// other integrity checks reject: a subset over a depth edge is not reported); the
+// evaluation tools count flagged rows.
 enum class PointFlag : unsigned char {
   None,
   WeakMatch,       // "weak_match": the refined subset's ZNSSD residual is large (ZNCC low)
   IllConditioned,  // "ill_conditioned": the refinement's position is poorly determined
   NearEdge,        // "near_edge": a depth edge lies just outside the subset
+  Warp,            // "warp": the subset's fitted warp disagrees with its neighbours' (its sigma includes that)
 };
 // The column value: "" for None.
 const char* to_string(PointFlag f);
@@ -33,6 +34,8 @@ struct PointDisplacement {
   double sigma_dh_mm = 0;
   analysis::PointTest test;
   double zncc = 0;
+  double sigma_u = 0, sigma_v = 0;          // 1-sigma of cur_u / cur_v (px), the match's
+  float affine[4] = {0, 0, 0, 0};           // the match's subset warp: du/dx du/dy dv/dx dv/dy
   int ref_support = 0, cur_support = 0;                  // scan points in the D fits
   PointFlag flag = PointFlag::None;
 };

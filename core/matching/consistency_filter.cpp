@@ -4,19 +4,14 @@
 #include <cassert>
 #include <cmath>
 
+#include "core/matching/median_in_place.hpp"
+
 namespace core::matching {
 
 namespace {
 constexpr int kMaxK = 32;
 constexpr float kMinCell = 4;
 constexpr size_t kMinMatches = 4;  // a match and at least three neighbours
-
-float median(float* v, int n) {
-  std::nth_element(v, v + n / 2, v + n);
-  const float hi = v[n / 2];
-  if (n % 2) return hi;
-  return 0.5f * (hi + *std::max_element(v, v + n / 2));
-}
 }  // namespace
 
 ConsistencyFilter::ConsistencyFilter(const MatcherConfig& cfg, int max_width, int max_height)
@@ -46,8 +41,8 @@ void ConsistencyFilter::mark(const BoundedVector<Candidate>& c) {
       du[j] = n.cur_pt.x - n.ref_pt.x - n.pred_shift.x;
       dv[j] = n.cur_pt.y - n.ref_pt.y - n.pred_shift.y;
     }
-    const float eu = c[i].cur_pt.x - c[i].ref_pt.x - c[i].pred_shift.x - median(du, found);
-    const float ev = c[i].cur_pt.y - c[i].ref_pt.y - c[i].pred_shift.y - median(dv, found);
+    const float eu = c[i].cur_pt.x - c[i].ref_pt.x - c[i].pred_shift.x - median_in_place(du, found);
+    const float ev = c[i].cur_pt.y - c[i].ref_pt.y - c[i].pred_shift.y - median_in_place(dv, found);
     keep_[i] = eu * eu + ev * ev <= tol_ * tol_;
   }
 }

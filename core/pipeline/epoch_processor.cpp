@@ -15,6 +15,7 @@
 #include "core/displacement/point_displacement.hpp"
 #include "core/displacement/surface_point.hpp"
 #include "core/pipeline/lvdt_comparison.hpp"
+#include "core/pipeline/warp_check.hpp"
 
 namespace core::pipeline {
 
@@ -62,6 +63,9 @@ struct EpochProcessor::State {
   std::vector<unsigned char> ref_edge, cur_edge;
   // where each reference feature should be in the current image (the camera models)
   std::vector<cv::Point2f> predicted;
+  // the matches' warps against their neighbours', and the reference D of each match
+  WarpCheck warp;
+  std::vector<double> match_d;
   // the reference epoch's geometry and sensors (copied at set_reference)
   geometry::Camera ref_camera;
   std::vector<io::SensorReading> ref_sensors;
@@ -81,6 +85,8 @@ struct EpochProcessor::State {
         ref_edge(size_t(c.matcher.max_features), 0),
         cur_edge(size_t(c.matcher.max_features), 0),
         predicted(size_t(c.matcher.max_features)),
+        warp(c.capacities.max_width, c.capacities.max_height, size_t(c.matcher.max_features)),
+        match_d(size_t(c.matcher.max_features)),
         values(size_t(c.matcher.max_features)),
         scratch(size_t(c.matcher.max_features)) {
     mask.create(c.capacities.max_height, c.capacities.max_width, CV_8U);
@@ -315,6 +321,15 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
   };
   s.matcher->pool().run(s.matches.size(), fit);
   if (watch.stopped()) return time_limit(deadline, "the D fits", watch, s.matches.size(), "matches");
+  const std::span<const matching::Match> matches(s.matches.data(), s.matches.size());
+  if (cfg_.integrity) {
+    for (size_t i = 0; i < matches.size(); ++i) {
+      const size_t id = size_t(matches[i].id);
+      s.match_d[i] = s.ref_valid[id] ? s.ref_samples[id].d : NAN;
+    }
+    s.warp.run(matches, std::span<const double>(s.match_d.data(), matches.size()), cfg_.fusion.edge_gap_m);
+  }
+  const double lever_px = cfg_.matcher.subset_radius / std::sqrt(3.0);
   for (size_t i = 0; i < s.matches.size(); ++i) {
     const matching::Match& m = s.matches[i];
     const size_t id = size_t(m.id);
@@ -337,8 +352,20 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
       ++out.integrity_rejected;
       continue;
     }
+    // A warp no neighbour shares: the position moved with it, by up to the warp error times
+    // the lever arm of the subset's texture; reported with that in its sigma, and flagged.
+    double sigma_u = m.sigma_u, sigma_v = m.sigma_v;
+    auto flag = displacement::PointFlag::None;
+    const double warp_px = s.warp.deviation(i) * lever_px;  // NaN: not judged
+    if (cfg_.integrity && s.warp.deviation(i) > cfg_.warp_flag &&
+        warp_px > cfg_.warp_over_sigma * std::hypot(m.sigma_u, m.sigma_v)) {
+      const double e = warp_px;
+      sigma_u = std::hypot(sigma_u, e);
+      sigma_v = std::hypot(sigma_v, e);
+      flag = displacement::PointFlag::Warp;
+    }
     const auto ref_pt = displacement::surface_point(s.ref_camera, s.ref_samples[id], m.ref_u, m.ref_v, 0, 0);
-    const auto cur_pt = displacement::surface_point(cam, cur_smp, m.cur_u, m.cur_v, m.sigma_u, m.sigma_v);
+    const auto cur_pt = displacement::surface_point(cam, cur_smp, m.cur_u, m.cur_v, sigma_u, sigma_v);
     auto p = displacement::make_displacement(c_ref, ref_pt, c_cur, cur_pt, cfg_.alpha);
     p.id = m.id;
     p.ref_u = m.ref_u;
@@ -346,6 +373,11 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
     p.cur_u = m.cur_u;
     p.cur_v = m.cur_v;
     p.zncc = m.zncc;
+    p.sigma_u = sigma_u;
+    p.sigma_v = sigma_v;
+    for (int k = 0; k < 4; ++k) p.affine[k] = m.affine[k];
+    p.flag = flag;
+    out.flagged += flag != displacement::PointFlag::None;
     p.ref_support = s.ref_samples[id].support;
     p.cur_support = cur_smp.support;
     out.significant += p.test.significant;

@@ -10,7 +10,9 @@
 //   local plane fits, 3D points, displacements, covariances, significance, summary
 //   statistics, LVDT comparison. Integrity: a match whose subset straddles a depth edge in
 //   either epoch (the scan points under it span more than half the edge gap) is rejected
-//   (EpochResult::integrity_rejected): its position mixes two surfaces' motions.
+//   (EpochResult::integrity_rejected): its position mixes two surfaces' motions; a match
+//   whose subset warp disagrees with its neighbours' is flagged (`warp`) with a sigma that
+//   includes the position error such a warp error carries (EpochResult::flagged).
 // Both take a core::Deadline: checked after the stages (fusion, detection, descriptor
 // matching, interpolation) and every 64 items of the refinement and D-fit loops (the 3D
 // points and statistics that follow take milliseconds); once it has passed they stop with
@@ -50,9 +52,16 @@ struct ProcessorConfig {
   double alpha = 0.05;         // significance level of the point tests
   double lvdt_radius_m = 0.10; // features within this distance of a sensor are compared with it
   // Integrity of the rows (docs/contract.md, flags): a match whose subset straddles a depth
-  // edge in either epoch is not reported (no PointFlag is set yet: every check rejects).
+  // edge in either epoch is not reported; a match whose fitted warp deviates from its
+  // neighbours' (WarpCheck) by more than warp_flag (Frobenius norm of the affine terms'
+  // difference) is reported with PointFlag::Warp and its pixel sigma widened by that
+  // deviation times the subset's RMS lever arm, radius / sqrt(3) px, when that position
+  // error exceeds warp_over_sigma times the fit's own pixel sigma (a warp error the size of
+  // the fit's noise is already in that sigma).
   // false: the rows as before these checks (to measure what they change).
   bool integrity = true;
+  double warp_flag = 0.03;
+  double warp_over_sigma = 3;
 };
 
 struct EpochInput {

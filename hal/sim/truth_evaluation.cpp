@@ -21,6 +21,7 @@ struct RegionValues {
     s.z_over_limit += z_over;
     s.wrong_over_1mm += wrong;
     s.confident_wrong += z_over && wrong;
+    s.flagged_z_over += z_over && flagged;
   }
   RegionScore finish(std::vector<double>& scratch) {
     score.dh_mm = core::analysis::summarize(dh, scratch);

@@ -20,6 +20,7 @@ inline constexpr double kZLimit = 5.0;
 struct RegionScore {
   size_t rows = 0;
   size_t flagged = 0;                    // rows with a flag (PointDisplacement::flag)
+  size_t flagged_z_over = 0;             // of them with |dh residual| / sigma_dh >= kZLimit
   core::analysis::SummaryStats dh_mm;    // dh residuals
   double max_abs_dh_mm = 0;
   size_t z_over_limit = 0;               // |dh residual| / sigma_dh >= kZLimit

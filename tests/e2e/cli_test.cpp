@@ -109,10 +109,12 @@ TEST_F(Cli, ProcessWritesTheContractOutputs) {
     for (std::string c; std::getline(hs, c, ',');) found = found || c == col;
     EXPECT_TRUE(found) << col << " missing in " << header;
   }
-  int rows = 0;
+  int rows = 0, flagged = 0;
   double dh_sum = 0;
   for (std::string line; std::getline(csv, line); ++rows) {
     std::vector<std::string> f;
+    // the flag is the last column: a row ends in "," when it has none
+    flagged += !line.empty() && line.back() != ',';
     for (std::stringstream ls(line); std::getline(ls, line, ',');) f.push_back(line);
     dh_sum += std::atof(f[13].c_str());
   }
@@ -122,6 +124,9 @@ TEST_F(Cli, ProcessWritesTheContractOutputs) {
   const std::string summary = read_text(out / "summary.json");
   for (const char* key : {"\"matches\"", "\"candidates\"", "\"detector\": \"orb\"", "\"seconds\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
+  // "flagged" counts the rows whose `flag` column says why their error model is weak
+  EXPECT_NE(summary.find("\"flagged\": " + std::to_string(flagged) + ","), std::string::npos)
+      << flagged << " flagged rows in displacements.csv; " << summary;
   EXPECT_TRUE(fs::exists(out / "vectors.png"));
   EXPECT_TRUE(fs::exists(out / "dh_histogram.png"));
 }

@@ -42,13 +42,31 @@ struct Bounds {
   size_t min_lvdt_features = 50;
   double max_lvdt_mm = 0.1;
   bool print_without_integrity = false;  // also print the rows as they were before the integrity checks
-  double max_z_over_fraction = 0.001;    // rows with |dh residual| / sigma >= 5, of all rows (the claim)
+  // rows with |dh residual| / sigma >= 5, of all rows: the claim is 0.001 (99.9 % below);
+  // the variants set it near their figure (0.0002: one or two rows of 7,000-13,000)
+  double max_z_over_fraction = 0.001;
   size_t max_confident_wrong = 0;
 };
 
-// The rows with the largest |dh residual| / sigma, for the figures (what limits integrity).
+// Chebyshev distance (px, up to `reach`) from pixel `px` of `cam` to the nearest pixel that
+// sees another surface than `px` does in epoch `epoch`; reach + 1 when none is that near.
+int other_surface_px(const hal::sim::SceneTruth& truth, const core::geometry::Camera& cam,
+                     const core::geometry::Pixel& px, int epoch, int reach) {
+  const auto centre = truth.at(cam, px, epoch, epoch, 0.005).surface;
+  for (int r = 1; r <= reach; ++r)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; dx += (std::abs(dy) == r ? 1 : 2 * r))
+        if (truth.at(cam, {px.u + dx, px.v + dy}, epoch, epoch, 0.005).surface != centre) return r;
+  return reach + 1;
+}
+
+// The rows with the largest |dh residual| / sigma, for the figures (what limits integrity):
+// where they are (surface, distance to another surface in either epoch), the scan's range
+// spread under the subset (+-radius px) in either epoch, the match (ZNCC, sigma, warp).
 void print_worst(const hal::sim::SceneTruth& truth, const core::geometry::Camera& ref_cam,
-                 const core::geometry::Camera& cur_cam, const core::pipeline::EpochResult& result, int k) {
+                 const core::geometry::Camera& cur_cam, const core::pipeline::EpochResult& result, int k,
+                 const core::fusion::DepthFusion& ref_fusion, const core::fusion::DepthFusion& cur_fusion,
+                 int radius) {
   std::vector<std::pair<double, size_t>> z;
   for (size_t i = 0; i < result.points.size(); ++i) {
     const auto& p = result.points[i];
@@ -65,18 +83,27 @@ void print_worst(const hal::sim::SceneTruth& truth, const core::geometry::Camera
     truth.project(cur_cam, t.ref_world + t.displacement, cur_true);
     const double ref_err_mm = (p.ref_world - t.ref_world).norm() * 1e3;
     const double cur_err_mm = (p.cur_world - (t.ref_world + t.displacement)).norm() * 1e3;
+    const int ref_edge = other_surface_px(truth, ref_cam, {p.ref_u, p.ref_v}, 0, 40);
+    const int cur_edge = other_surface_px(truth, cur_cam, {p.cur_u, p.cur_v}, k, 40);
+    double rlo = NAN, rhi = NAN, clo = NAN, chi = NAN;
+    ref_fusion.range_span(p.ref_u, p.ref_v, radius, rlo, rhi);
+    cur_fusion.range_span(p.cur_u, p.cur_v, radius, clo, chi);
     std::printf("[ worst   ]   z %.1f at ref (%.0f, %.0f) %s surface %d: dh %.4f true %.4f sigma %.4f mm, zncc %.4f, "
-                "support %d/%d; cur pixel off (%.3f, %.3f) px; 3D off %.2f (ref) %.2f (cur) mm\n",
+                "support %d/%d; cur pixel off (%.3f, %.3f) px, sigma (%.3f, %.3f) px, warp (%.4f %.4f %.4f %.4f); "
+                "3D off %.2f (ref) %.2f (cur) mm; other surface %d (ref) %d (cur) px; range spread %.1f (ref) "
+                "%.1f (cur) mm; flag '%s'\n",
                 z[j].first, p.ref_u, p.ref_v, hal::sim::to_string(t.region), int(t.surface), p.d_mm.z(),
                 t.displacement.z() * 1e3, p.sigma_dh_mm, p.zncc, p.ref_support, p.cur_support, p.cur_u - cur_true.u,
-                p.cur_v - cur_true.v, ref_err_mm, cur_err_mm);
+                p.cur_v - cur_true.v, p.sigma_u, p.sigma_v, p.affine[0], p.affine[1], p.affine[2], p.affine[3],
+                ref_err_mm, cur_err_mm, ref_edge, cur_edge, (rhi - rlo) * 1e3, (chi - clo) * 1e3,
+                core::displacement::to_string(p.flag));
   }
 }
 
 void print_region(const char* name, const hal::sim::RegionScore& g) {
-  std::printf("[ figures ]   %-9s %6zu rows, %4zu flagged, dh residual sd %.4f max|.| %.3f mm, |res|/sigma>=5: %zu, "
-              "wrong>1mm: %zu, both: %zu\n",
-              name, g.rows, g.flagged, g.dh_mm.sd, g.max_abs_dh_mm, g.z_over_limit, g.wrong_over_1mm,
+  std::printf("[ figures ]   %-9s %6zu rows, %4zu flagged (%zu of them >= 5 sigma), dh residual sd %.4f max|.| %.3f mm, "
+              "|res|/sigma>=5: %zu, wrong>1mm: %zu, both: %zu\n",
+              name, g.rows, g.flagged, g.flagged_z_over, g.dh_mm.sd, g.max_abs_dh_mm, g.z_over_limit, g.wrong_over_1mm,
               g.confident_wrong);
 }
 
@@ -99,6 +126,8 @@ void run_beam(const hal::sim::SimConfig& sc, const fs::path& dir, const Bounds& 
   LoadedEpoch ref(600000), cur(600000);
   ASSERT_NO_FATAL_FAILURE(load_epoch(dir / "epoch-00", ref));
   ASSERT_TRUE(proc.set_reference(ref.input()).ok());
+  core::fusion::DepthFusion ref_fusion(cfg.fusion, cfg.capacities);  // for the [ worst ] lines
+  ASSERT_TRUE(ref_fusion.build(ref.meta.camera, ref.cloud).ok());
   std::optional<core::pipeline::EpochProcessor> before;  // the integrity checks off, for the figures
   if (b.print_without_integrity) {
     core::pipeline::ProcessorConfig off = cfg;
@@ -152,7 +181,13 @@ void run_beam(const hal::sim::SimConfig& sc, const fs::path& dir, const Bounds& 
     EXPECT_EQ(r.no_truth, 0u) << what;
     EXPECT_LE(double(r.all.z_over_limit), b.max_z_over_fraction * double(r.all.rows)) << what;
     EXPECT_LE(r.all.confident_wrong, b.max_confident_wrong) << what;
-    if (r.all.z_over_limit > 0) print_worst(truth, ref.meta.camera, cur.meta.camera, result, int(k));
+    // a flagged row's sigma covers its error, and the result counts the flagged rows
+    EXPECT_EQ(r.all.flagged_z_over, 0u) << what;
+    size_t flags = 0;
+    for (const auto& p : result.points) flags += p.flag != core::displacement::PointFlag::None;
+    EXPECT_EQ(size_t(result.flagged), flags) << what;
+    if (r.all.z_over_limit > 0) print_worst(truth, ref.meta.camera, cur.meta.camera, result, int(k), ref_fusion, proc.fusion(),
+                                          cfg.matcher.subset_radius);
     // the contact reference: features at the LVDT agree with it (the simulated LVDT has
     // 0.002 mm noise); the seed paper reached about +-1 mm
     ASSERT_EQ(result.lvdt.size(), 1u);
@@ -186,12 +221,13 @@ TEST(Precision, SimulatedSx10BeamAt5m) {
   hal::sim::SimConfig sc;  // defaults: 2592x1944, 18.3", 5 m, 300k points, 1.5 mm, JPEG 92, all noise on
   const fs::path dir = scratch("sx10");
   Bounds b;
-  b.min_on_beam = 3000;
-  b.max_sd_mm = 0.05;
+  // measured (docs/precision.md): 3901-3981 interior rows, sd 0.0059-0.0062 mm, max|res|
+  // 0.028-0.092 mm; 0 of 12,856-13,173 rows >= 5 sigma (213-256 flagged `warp`)
+  b.min_on_beam = 3500;
+  b.max_sd_mm = 0.008;
   b.max_px_median = 0.05;
-  // The 99.9 % claim is not met yet: 13-21 wall rows of ~13,000 (0.10-0.16 %) have
-  // |res|/sigma 5-14 (dh 0.1-0.3 mm, sigma 0.02 mm, ZNCC > 0.99; docs/precision.md). Guard.
-  b.max_z_over_fraction = 0.002;
+  b.max_abs_dh_mm = 0.12;
+  b.max_z_over_fraction = 0.0002;
   run_beam(sc, dir, b);
   fs::remove_all(dir);
 }
@@ -209,9 +245,12 @@ TEST(Precision, PinholeCameraAtNationalGridCoordinates) {
   sc.loads_mm = {0, 7.960};
   const fs::path dir = scratch("pinhole");
   Bounds b;
-  b.min_on_beam = 800;
-  b.max_sd_mm = 0.08;
+  // measured: 3853 interior rows, sd 0.0072 mm, max|res| 0.041 mm; 1 of 12,492 rows >= 5 sigma
+  b.min_on_beam = 3400;
+  b.max_sd_mm = 0.0093;
   b.max_px_median = 0.05;
+  b.max_abs_dh_mm = 0.054;
+  b.max_z_over_fraction = 0.0002;
   run_beam(sc, dir, b);
   fs::remove_all(dir);
 }
@@ -221,12 +260,13 @@ TEST(Precision, HarderSx10WoodShadowPointingCalibrationPole) {
   const fs::path dir = scratch("harder");
   Bounds b;
   b.print_without_integrity = true;
-  // measured: 1005-1514 interior rows, sd 0.0151-0.0180 mm, median 0.052-0.061 px,
-  // |res|/sigma >= 5 for 0.35-0.42 % of all rows (wall rows mostly): guards, not the goals
+  // measured: 1002-1514 interior rows, sd 0.0151-0.0180 mm, max|res| 0.075-0.122 mm,
+  // median 0.052-0.061 px; 1 / 0 / 0 of 7162-7754 rows >= 5 sigma (13-15 % flagged `warp`)
   b.min_on_beam = 900;
   b.max_sd_mm = 0.021;
   b.max_px_median = 0.07;
-  b.max_z_over_fraction = 0.005;
+  b.max_abs_dh_mm = 0.16;
+  b.max_z_over_fraction = 0.0002;
   run_beam(sc, dir, b);
   fs::remove_all(dir);
 }
@@ -245,11 +285,13 @@ TEST(Precision, HarderPinholeZoom) {
   const fs::path dir = scratch("harder-zoom");
   Bounds b;
   b.print_without_integrity = true;
-  // measured: 707 interior rows, sd 0.0365 mm, median 0.054 px, 0.16 % of rows >= 5 sigma
+  // measured: 701 interior rows, sd 0.0367 mm, max|res| 0.158 mm, median 0.054 px, 0 of 7508
+  // rows >= 5 sigma (361 flagged `warp`)
   b.min_on_beam = 600;
   b.max_sd_mm = 0.045;
   b.max_px_median = 0.07;
-  b.max_z_over_fraction = 0.002;
+  b.max_abs_dh_mm = 0.2;
+  b.max_z_over_fraction = 0.0002;
   run_beam(sc, dir, b);
   fs::remove_all(dir);
 }

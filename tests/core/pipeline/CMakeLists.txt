@@ -1,2 +1,3 @@
 rgbdmon_test(core_pipeline_deadline_test SOURCES deadline_test.cpp LIBS core_pipeline hal_sim core_io)
 rgbdmon_test(core_pipeline_prediction_test SOURCES prediction_test.cpp LIBS core_pipeline hal_sim core_io)
+rgbdmon_test(core_pipeline_warp_check_test SOURCES warp_check_test.cpp LIBS core_pipeline)
