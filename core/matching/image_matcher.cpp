@@ -65,6 +65,8 @@ ImageMatcher::~ImageMatcher() { delete s_; }
 bool ImageMatcher::has_reference() const { return s_->has_reference; }
 int ImageMatcher::reference_features() const { return s_->has_reference ? int(s_->ref_kp.size()) : 0; }
 cv::Point ImageMatcher::reference_centre(int id) const { return s_->refiner.centre(id); }
+int ImageMatcher::reference_radius(int id) const { return s_->refiner.radius(id); }
+int ImageMatcher::shrink_reference_subset(int id, int thread) { return s_->refiner.shrink(id, thread); }
 WorkerPool& ImageMatcher::pool() { return s_->pool; }
 
 namespace {
@@ -217,8 +219,9 @@ Status<MatchError> ImageMatcher::match(const cv::Mat& grey, const cv::Mat& mask,
       const Candidate& c = s.candidates[i];
       const double u0 = double(c.cur_pt.x) - c.ref_pt.x, v0 = double(c.cur_pt.y) - c.ref_pt.y;
       Refinement& r = s.results[i];
-      s.accepted[i] = s.refiner.refine(c.ref, u0, v0, thread, r) && r.zncc >= zncc_min &&
-                      std::hypot(r.u - u0, r.v - v0) <= kMaxRefinementMovePx;
+      auto good = [&] { return r.zncc >= zncc_min && std::hypot(r.u - u0, r.v - v0) <= kMaxRefinementMovePx; };
+      s.accepted[i] = (s.refiner.refine(c.ref, u0, v0, thread, r) && good()) ||
+                      (s.refiner.refine_smallest(c.ref, u0, v0, thread, r) && good());
     }
     watch.finished(i - b);
   };

@@ -45,6 +45,12 @@ class ImageMatcher {
   // reported as Match::ref_u / ref_v for Match::id).
   int reference_features() const;
   cv::Point reference_centre(int id) const;
+  // The radius of feature id's correlation subset (subset_radius or larger where the texture
+  // is weak: subpixel_refiner.hpp), for checks of what the subset covers.
+  int reference_radius(int id) const;
+  // Shrinks it to the next smaller radius (not below subset_radius); returns the new radius.
+  // thread: 0 .. pool().threads() - 1, one call per thread at a time.
+  int shrink_reference_subset(int id, int thread);
   // The matcher's worker threads, for the caller's own loops between the matcher's calls.
   WorkerPool& pool();
 

@@ -25,29 +25,31 @@ cv::Vec<double, 6> from_warp(const Warp& w) {
 
 SubpixelRefiner::SubpixelRefiner(int subset_radius, int max_width, int max_height,
                                  size_t max_features, int threads)
-    : radius_(subset_radius),
-      side_(2 * subset_radius + 1),
-      stride_((side_ + kLanes - 1) / kLanes * kLanes),
+    : radius_(subset_radius), radii_{subset_radius, subset_radius + subset_radius / 2, 2 * subset_radius, 3 * subset_radius},
       subsets_(max_features) {
   ref_buf_.create(max_height, max_width, CV_8U);
   cur_.reserve(max_width, max_height);
-  const size_t n = size_t(side_) * size_t(stride_);
-  dx_.assign(n, 0.f);
-  for (int row = 0; row < side_; ++row)
-    for (int k = 0; k < side_; ++k) dx_[size_t(row * stride_ + k)] = float(k - radius_);
+  for (int level = 0; level < kLevels; ++level) {
+    const int side_l = side(level), stride_l = stride(level);
+    dx_[level].assign(size_t(side_l) * size_t(stride_l), 0.f);
+    for (int row = 0; row < side_l; ++row)
+      for (int k = 0; k < side_l; ++k) dx_[level][size_t(row * stride_l + k)] = float(k - radii_[level]);
+  }
+  const size_t n = dx_[kLevels - 1].size();
   scratch_.assign(size_t(std::max(1, threads)), Scratch{std::vector<float>(n), std::vector<float>(n),
                                                         std::vector<float>(n), std::vector<float>(n)});
 }
 
 void SubpixelRefiner::load_subset(const Subset& s, float offset, Scratch& w) const {
-  const int r = radius_;
+  const int r = radii_[s.level], side_l = side(s.level), stride_l = stride(s.level);
   const ptrdiff_t step = ptrdiff_t(ref_.step);
-  for (int row = 0; row < side_; ++row) {
+  for (int row = 0; row < side_l; ++row) {
     const uchar* p = ref_.ptr<uchar>(s.centre.y - r + row) + s.centre.x - r;
-    float* f = w.f.data() + row * stride_;
-    float* gx = w.gx.data() + row * stride_;
-    float* gy = w.gy.data() + row * stride_;
-    for (int k = 0; k < side_; ++k) {  // (I[-2] - 8 I[-1] + 8 I[+1] - I[+2]) / 12
+    float* f = w.f.data() + row * stride_l;
+    float* gx = w.gx.data() + row * stride_l;
+    float* gy = w.gy.data() + row * stride_l;
+    for (int k = side_l; k < stride_l; ++k) f[k] = gx[k] = gy[k] = 0;  // the pads (another level's layout before)
+    for (int k = 0; k < side_l; ++k) {  // (I[-2] - 8 I[-1] + 8 I[+1] - I[+2]) / 12
       f[k] = float(p[k]) - offset;
       gx[k] = float(int(p[k - 2]) - 8 * int(p[k - 1]) + 8 * int(p[k + 1]) - int(p[k + 2])) * (1.f / 12);
       gy[k] = float(int(p[k - 2 * step]) - 8 * int(p[k - step]) + 8 * int(p[k + step]) - int(p[k + 2 * step])) *
@@ -56,19 +58,21 @@ void SubpixelRefiner::load_subset(const Subset& s, float offset, Scratch& w) con
   }
 }
 
-void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
+bool SubpixelRefiner::prepare_level(Subset& s, Scratch& w) const {
   load_subset(s, 0.f, w);
+  const int side_l = side(s.level), stride_l = stride(s.level), rad = radii_[s.level];
+  const float* dxs = dx_[s.level].data();
   // H(a, b) = sum of g_a g_b m_a m_b over the subset, J = (fx, fx dx, fx dy, fy, fy dx, fy dy):
   // per gradient product (xx, xy, yy) the moments 1, dx, dy, dx^2, dx dy, dy^2, from per-row
   // sums of 1, dx, dx^2 (vectorised) weighted by the row's dy.
   enum { kOne, kDx, kDy, kDx2, kDxDy, kDy2 };
   double sum = 0, sum2 = 0, t[3][6] = {};
-  for (int row = 0; row < side_; ++row) {
+  for (int row = 0; row < side_l; ++row) {
     float a[11][kLanes] = {};
-    for (int i = row * stride_; i < (row + 1) * stride_; i += kLanes)
+    for (int i = row * stride_l; i < (row + 1) * stride_l; i += kLanes)
       for (int l = 0; l < kLanes; ++l) {
         const int k = i + l;
-        const float f = w.f[size_t(k)], fx = w.gx[size_t(k)], fy = w.gy[size_t(k)], dx = dx_[size_t(k)];
+        const float f = w.f[size_t(k)], fx = w.gx[size_t(k)], fy = w.gy[size_t(k)], dx = dxs[k];
         const float g[3] = {fx * fx, fx * fy, fy * fy};
         a[9][l] += f;
         a[10][l] += f * f;
@@ -81,7 +85,7 @@ void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
     double r[11] = {};
     for (int j = 0; j < 11; ++j)
       for (int l = 0; l < kLanes; ++l) r[j] += a[j][l];
-    const double dy = row - radius_;
+    const double dy = row - rad;
     sum += r[9];
     sum2 += r[10];
     for (int q = 0; q < 3; ++q) {
@@ -97,12 +101,35 @@ void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
   cv::Matx<double, 6, 6> h;
   for (int a = 0; a < 6; ++a)
     for (int b = 0; b < 6; ++b) h(a, b) = t[a / 3 + b / 3][kMoment[a % 3][b % 3]];
-  const double n = double(side_) * side_;
+  const double n = double(side_l) * side_l;
   s.mean = float(sum / n);
   s.norm = float(std::sqrt(std::max(0.0, sum2 - sum * sum / n)));
   bool ok = false;
   s.h_inv = h.inv(cv::DECOMP_CHOLESKY, &ok);
-  s.valid = ok && s.norm > 1e-3f;
+  return ok && s.norm > 1e-3f;
+}
+
+void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
+  s.level = 0;
+  s.valid = prepare_level(s, w);
+  const double var = 2 * kAssumedNoiseDn * kAssumedNoiseDn, limit = kGrowAbovePx * kGrowAbovePx;
+  while (s.valid && s.level + 1 < kLevels && var * std::max(s.h_inv(0, 0), s.h_inv(3, 3)) > limit) {
+    const int r = radii_[s.level + 1] + 2;  // the larger subset and its gradients' taps inside the image
+    if (s.centre.x < r || s.centre.y < r || s.centre.x >= ref_.cols - r || s.centre.y >= ref_.rows - r) break;
+    Subset grown = s;
+    ++grown.level;
+    if (!prepare_level(grown, w)) break;
+    s = grown;
+  }
+}
+
+int SubpixelRefiner::shrink(int id, int thread) {
+  Subset& s = subsets_[size_t(id)];
+  if (s.level > 0) {
+    --s.level;
+    s.valid = prepare_level(s, scratch_[size_t(thread)]);
+  }
+  return radii_[s.level];
 }
 
 Status<MatchError> SubpixelRefiner::prepare_reference(const cv::Mat& grey,
@@ -141,17 +168,27 @@ Status<MatchError> SubpixelRefiner::set_current(const cv::Mat& grey, WorkerPool&
 }
 
 bool SubpixelRefiner::refine(int id, double u0, double v0, int thread, Refinement& out) {
-  const Subset& s = subsets_[size_t(id)];
+  return refine_subset(subsets_[size_t(id)], u0, v0, scratch_[size_t(thread)], out);
+}
+
+bool SubpixelRefiner::refine_smallest(int id, double u0, double v0, int thread, Refinement& out) {
+  Subset s = subsets_[size_t(id)];
+  if (s.level == 0) return false;  // refine() did this one
+  s.level = 0;
+  Scratch& w = scratch_[size_t(thread)];
+  return prepare_level(s, w) && refine_subset(s, u0, v0, w, out);
+}
+
+bool SubpixelRefiner::refine_subset(const Subset& s, double u0, double v0, Scratch& w, Refinement& out) const {
   if (!s.valid) return false;
-  const int r = radius_, side = side_, stride = stride_;
+  const int r = radii_[s.level], side = this->side(s.level), stride = this->stride(s.level);
   const size_t total = size_t(side) * size_t(stride);
   const double n = double(side) * side;
-  Scratch& w = scratch_[size_t(thread)];
   load_subset(s, s.mean, w);
   const float* f = w.f.data();
   const float* fx = w.gx.data();
   const float* fy = w.gy.data();
-  const float* dxs = dx_.data();
+  const float* dxs = dx_[s.level].data();
   float* g = w.g.data();
   cv::Vec<double, 6> p(u0, 0, 0, v0, 0, 0);
   for (int it = 1; it <= kMaxIterations; ++it) {

@@ -14,6 +14,12 @@
 // images: 40 MB less at 5 MP); the per-pixel loops run in float over rows padded to a
 // multiple of kLanes, written so that the compiler vectorises them (SSE, NEON); the sums
 // are kept per lane and added in a fixed order, so results do not depend on the threads.
+// Subset size per feature (SSSIG criterion, Pan et al. 2008): where the reference texture is
+// weak (natural wood), the noise floor of a (2r+1)^2 subset is what limits the position. At
+// prepare_reference() each subset's noise-only sigma, sqrt(2 kAssumedNoiseDn^2 H^-1) in u and
+// v, is predicted from its Hessian; above kGrowAbovePx the subset grows to the next radius
+// of r, 3r/2, 2r (the largest whose subset lies inside the image), so the refinement costs
+// more only where the texture needs it. radius(id) says the radius a feature uses.
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -40,6 +46,9 @@ class SubpixelRefiner {
   static constexpr double kConvergencePx = 1e-3;
   static constexpr double kMaxVarianceInflation = 25;  // of sigma_u/v^2 by correlated residuals (5 x in sigma)
   static constexpr int kLanes = BsplineImage::kLanes;  // floats per vector register (SSE, NEON)
+  static constexpr int kLevels = 4;              // subset radii r, 3r/2, 2r, 3r
+  static constexpr double kAssumedNoiseDn = 2.5;  // grey noise per image (sensor + JPEG) for the prediction
+  static constexpr double kGrowAbovePx = 0.01;    // predicted noise-only sigma of u or v that grows the subset
 
   SubpixelRefiner(int subset_radius, int max_width, int max_height, size_t max_features, int threads);
 
@@ -49,8 +58,12 @@ class SubpixelRefiner {
                                        WorkerPool& pool);
   Status<MatchError> set_current(const cv::Mat& grey, WorkerPool& pool);
 
-  int border() const { return radius_ + 2; }
+  int border() const { return radius_ + 2; }  // of the smallest subset; larger ones must fit too
   cv::Point centre(int id) const { return subsets_[size_t(id)].centre; }
+  int radius(int id) const { return radii_[subsets_[size_t(id)].level]; }
+  // Shrinks feature id's subset to the next smaller radius (the caller found that the grown
+  // one reaches over a depth edge); returns the new radius. `thread` as for refine().
+  int shrink(int id, int thread);
   const cv::Mat& reference() const { return ref_; }  // the prepared reference image
 
   // Refines reference subset `id` from the initial displacement (u0, v0). False if the
@@ -58,27 +71,38 @@ class SubpixelRefiner {
   // `thread` selects the scratch buffer (0 .. threads-1); calls with different threads may
   // run concurrently.
   bool refine(int id, double u0, double v0, int thread, Refinement& out);
+  // The same with the smallest subset (subset_radius), for a grown subset that failed:
+  // a shadow edge or a texture change that the larger subset cannot fit.
+  bool refine_smallest(int id, double u0, double v0, int thread, Refinement& out);
 
  private:
   struct Subset {
     cv::Point centre;
     float mean = 0, norm = 0;  // of the reference grey values
     cv::Matx<double, 6, 6> h_inv;
+    int level = 0;  // index into radii_
     bool valid = false;
   };
-  // One thread's subset arrays, side_ rows of stride_ floats; the pads stay zero in f, gx, gy.
+  // One thread's subset arrays, side rows of stride floats (of the subset's level, at most the
+  // largest); the pads stay zero in f, gx, gy.
   struct Scratch {
     std::vector<float> f, gx, gy;  // reference grey minus an offset, its gradients
     std::vector<float> g;          // warped current subset
   };
   void load_subset(const Subset& s, float offset, Scratch& w) const;
+  // the subset's mean, norm and inverse Hessian at its level; false if not invertible
+  bool prepare_level(Subset& s, Scratch& w) const;
   void prepare_subset(Subset& s, Scratch& w) const;
+  bool refine_subset(const Subset& s, double u0, double v0, Scratch& w, Refinement& out) const;
+  int side(int level) const { return 2 * radii_[level] + 1; }
+  int stride(int level) const { return (side(level) + kLanes - 1) / kLanes * kLanes; }
 
-  int radius_, side_, stride_;
+  int radius_;
+  int radii_[kLevels];
   cv::Mat ref_, ref_buf_;         // reference grey (CV_8U copy), reserved
   BoundedVector<Subset> subsets_;
   BsplineImage cur_;
-  std::vector<float> dx_;         // per subset element: its column offset dx (pads 0)
+  std::vector<float> dx_[kLevels];  // per level and subset element: its column offset dx (pads 0)
   std::vector<Scratch> scratch_;  // per thread
 };
 

@@ -199,14 +199,23 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref, const
   // D of every reference feature, before the fusion's buffers go to the current epochs
   const auto nref = size_t(s.matcher->reference_features());
   DeadlineWatch watch(deadline);
-  auto fit = [&](int, size_t b, size_t e) {
+  auto fit = [&](int thread, size_t b, size_t e) {
     size_t i = b;
     for (; i < e && !watch.stop(i - b); ++i) {
       const cv::Point c = s.matcher->reference_centre(int(i));
       auto smp = s.fusion.sample(c.x, c.y);
       s.ref_valid[i] = smp.ok();
       if (smp) s.ref_samples[i] = *smp;
-      s.ref_edge[i] = smp && straddles_edge(s.fusion, c.x, c.y, cfg_.matcher.subset_radius, cfg_.fusion.edge_gap_m);
+      // A subset grown where the texture is weak shrinks back while it, with half its radius
+      // to spare (the current epoch's check must pass too), reaches over a depth edge.
+      const int base = cfg_.matcher.subset_radius;
+      int radius = s.matcher->reference_radius(int(i));
+      auto straddles = [&](int r) {
+        return straddles_edge(s.fusion, c.x, c.y, r > base ? r + r / 2 : r, cfg_.fusion.edge_gap_m);
+      };
+      bool edge = smp && straddles(radius);
+      while (edge && radius > base) edge = straddles(radius = s.matcher->shrink_reference_subset(int(i), thread));
+      s.ref_edge[i] = edge;
     }
     watch.finished(i - b);
   };
@@ -309,7 +318,8 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
       if (!s.ref_valid[size_t(m.id)]) continue;
       s.cur_valid[i] = s.fusion.try_sample(m.cur_u, m.cur_v, s.cur_samples[i]);
       s.cur_edge[i] = s.cur_valid[i] &&
-                      straddles_edge(s.fusion, m.cur_u, m.cur_v, cfg_.matcher.subset_radius, cfg_.fusion.edge_gap_m);
+                      straddles_edge(s.fusion, m.cur_u, m.cur_v, s.matcher->reference_radius(m.id),
+                                     cfg_.fusion.edge_gap_m);
     }
     watch.finished(i - b);
   };

@@ -1,0 +1,160 @@
+// The sub-pixel error budget on the harder wood simulator (issue 12 item 4), an experiment
+// run by hand, not in CI (DISABLED_: ~1 min per variant at 5 MP):
+//   build/tests/e2e_subpixel_budget_test --gtest_also_run_disabled_tests
+//   RGBDMON_BUDGET=wood,nojpeg,... selects the simulator variants (default: all)
+// For each variant it renders the harder wood pair (reference + 7.96 mm load, no pole),
+// matches the two images with ImageMatcher and scores every match on the beam interior
+// against the simulator's truth: the median 2D error, the median 2D sigma the refiner
+// reports, the mean signed error per tenth of the fractional displacement (interpolation
+// bias), and the truth's own round trip (reference pixel -> world -> reference pixel).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/matching/image_matcher.hpp"
+#include "hal/sim/simulator.hpp"
+#include "tests/core/pipeline/loaded_epoch.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+hal::sim::SimConfig harder() {
+  hal::sim::SimConfig sc;
+  sc.beam_texture = hal::sim::BeamTexture::Wood;
+  sc.shadow = true;
+  sc.pointing_deg = 0.02;
+  sc.calib_dcx_px = 0.6;
+  sc.calib_dcy_px = -0.4;
+  sc.calib_radial_px = 1.5;
+  sc.loads_mm = {0, 7.960};
+  sc.scan_points = 20000;  // the images only
+  return sc;
+}
+
+struct Variant {
+  const char* name;
+  void (*apply)(hal::sim::SimConfig&);
+};
+
+const Variant kVariants[] = {
+    {"wood", [](hal::sim::SimConfig&) {}},
+    {"nojpeg", [](hal::sim::SimConfig& c) { c.jpeg = false; }},
+    {"noblur", [](hal::sim::SimConfig& c) { c.blur = false; }},
+    {"noshadow", [](hal::sim::SimConfig& c) { c.shadow = false; }},
+    {"nocalib", [](hal::sim::SimConfig& c) { c.calib_dcx_px = c.calib_dcy_px = c.calib_radial_px = 0; }},
+    {"nopointing", [](hal::sim::SimConfig& c) { c.pointing_deg = 0; }},
+    {"nonoise", [](hal::sim::SimConfig& c) { c.sensor_noise = false; }},
+    {"noillum", [](hal::sim::SimConfig& c) { c.illumination = false; }},
+    {"clean", [](hal::sim::SimConfig& c) {
+       c.jpeg = false;
+       c.sensor_noise = false;
+       c.shadow = false;
+       c.illumination = false;
+     }},
+    {"speckle", [](hal::sim::SimConfig& c) {
+       c.beam_texture = hal::sim::BeamTexture::Speckle;
+       c.shadow = false;
+       c.pointing_deg = 0;
+       c.calib_dcx_px = c.calib_dcy_px = c.calib_radial_px = 0;
+     }},
+};
+
+bool selected(const char* name) {
+  const char* env = std::getenv("RGBDMON_BUDGET");
+  if (!env) return true;
+  const std::string list = std::string(",") + env + ",";
+  return list.find(std::string(",") + name + ",") != std::string::npos;
+}
+
+void score(const char* variant, const char* method, const hal::sim::SceneTruth& truth,
+           const rgbdmon_test::LoadedEpoch& ref, const rgbdmon_test::LoadedEpoch& cur,
+           const core::matching::MatcherConfig& mc) {
+  core::matching::ImageMatcher m(mc, ref.grey.cols, ref.grey.rows);
+  ASSERT_TRUE(m.prepare_reference(ref.grey, cv::Mat()).ok());
+  core::BoundedVector<core::matching::Match> out(size_t(mc.max_features));
+  core::matching::MatchStats stats;
+  auto st = m.match(cur.grey, cv::Mat(), out, stats);
+  ASSERT_TRUE(st.ok()) << st.message();
+  std::vector<double> err, sig, eu, ev, trip;
+  double bias_u[10] = {}, bias_v[10] = {};
+  int radii[4] = {};  // interior matches per subset radius level (r, 3r/2, 2r)
+  int count_u[10] = {}, count_v[10] = {};
+  for (const auto& x : out) {
+    const auto t = truth.at(ref.meta.camera, {x.ref_u, x.ref_v}, 0, 1, 0.005);
+    if (!t.hit || t.region != hal::sim::Region::Interior) continue;
+    core::geometry::Pixel c{NAN, NAN}, r{NAN, NAN};
+    if (!truth.project(cur.meta.camera, t.ref_world + t.displacement, c)) continue;
+    if (truth.project(ref.meta.camera, t.ref_world, r)) trip.push_back(std::hypot(r.u - x.ref_u, r.v - x.ref_v));
+    const double du = x.cur_u - c.u, dv = x.cur_v - c.v;
+    err.push_back(std::hypot(du, dv));
+    const int rad = m.reference_radius(x.id);
+    ++radii[rad == mc.subset_radius ? 0 : rad == 2 * mc.subset_radius ? 2 : rad == 3 * mc.subset_radius ? 3 : 1];
+    sig.push_back(std::hypot(x.sigma_u, x.sigma_v));
+    eu.push_back(du);
+    ev.push_back(dv);
+    const double fu = c.u - x.ref_u - std::floor(c.u - x.ref_u), fv = c.v - x.ref_v - std::floor(c.v - x.ref_v);
+    bias_u[std::min(9, int(fu * 10))] += du, ++count_u[std::min(9, int(fu * 10))];
+    bias_v[std::min(9, int(fv * 10))] += dv, ++count_v[std::min(9, int(fv * 10))];
+  }
+  double mu = 0, mv = 0, su = 0, sv = 0;
+  for (size_t i = 0; i < eu.size(); ++i) mu += eu[i], mv += ev[i];
+  mu /= double(eu.size()), mv /= double(ev.size());
+  for (size_t i = 0; i < eu.size(); ++i) su += (eu[i] - mu) * (eu[i] - mu), sv += (ev[i] - mv) * (ev[i] - mv);
+  su = std::sqrt(su / double(eu.size())), sv = std::sqrt(sv / double(ev.size()));
+  std::printf("[ budget ] %-10s %-14s interior %5zu of %5zu: median |err| %.4f px, median sigma %.4f px; "
+              "u mean %+.4f sd %.4f, v mean %+.4f sd %.4f; truth round trip max %.5f px; radii r/1.5r/2r/3r %d/%d/%d/%d\n",
+              variant, method, err.size(), out.size(), median(err), median(sig), mu, su, mv, sv,
+              trip.empty() ? NAN : *std::max_element(trip.begin(), trip.end()), radii[0], radii[1], radii[2], radii[3]);
+  std::printf("[ budget ] %-10s %-14s bias u by frac:", variant, method);
+  for (int k = 0; k < 10; ++k) std::printf(" %+.3f", count_u[k] ? bias_u[k] / count_u[k] : NAN);
+  std::printf("\n[ budget ] %-10s %-14s bias v by frac:", variant, method);
+  for (int k = 0; k < 10; ++k) std::printf(" %+.3f", count_v[k] ? bias_v[k] / count_v[k] : NAN);
+  std::printf("\n");
+}
+
+}  // namespace
+
+TEST(SubpixelBudget, DISABLED_HarderWoodPair) {
+  for (const Variant& v : kVariants) {
+    if (!selected(v.name)) continue;
+    hal::sim::SimConfig sc = harder();
+    v.apply(sc);
+    ASSERT_TRUE(hal::sim::Simulator::validate(sc).ok());
+    const fs::path dir = fs::temp_directory_path() / (std::string("rgbdmon-budget-") + v.name + "-" +
+                                                      std::to_string(getpid()));
+    fs::remove_all(dir);
+    hal::sim::Simulator sim(sc);
+    std::vector<hal::sim::EpochReport> reports;
+    ASSERT_TRUE(sim.run(dir, reports).ok());
+    const hal::sim::SceneTruth truth = sim.scene_truth();
+    rgbdmon_test::LoadedEpoch ref(100000), cur(100000);
+    ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-00", ref));
+    ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-01", cur));
+    core::matching::MatcherConfig mc;
+    mc.threads = 2;
+    const char* radii = std::getenv("RGBDMON_BUDGET_RADII");
+    for (const char* p = radii ? radii : "10"; *p;) {
+      char* end = nullptr;
+      mc.subset_radius = int(std::strtol(p, &end, 10));
+      if (end == p) break;
+      char method[32];
+      std::snprintf(method, sizeof method, "r%d", mc.subset_radius);
+      ASSERT_NO_FATAL_FAILURE(score(v.name, method, truth, ref, cur, mc));
+      p = *end ? end + 1 : end;
+    }
+    fs::remove_all(dir);
+  }
+}
