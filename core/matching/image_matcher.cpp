@@ -26,7 +26,7 @@ struct ImageMatcher::State {
       : width(w),
         height(h),
         pool(cfg.threads),
-        refiner(cfg.subset_radius, w, h, size_t(cfg.max_features), pool.threads()),
+        refiner(cfg.subset_radius, w, h, size_t(cfg.max_features), pool.threads(), cfg.grow_subsets),
         detector(cfg, refiner.border(), w, h, pool.threads()),
         matcher(cfg, w, h),
         consistency(cfg, w, h),

@@ -43,6 +43,9 @@ struct MatcherConfig {
   int consistency_k = 8;        // neighbours for the local-consistency filter
   double consistency_px = 2.0;  // max deviation of a match's motion from its neighbours' median
   int subset_radius = 10;       // IC-GN subset half size: (2r+1)^2 pixels
+  // Grow the subset (to 3r/2, 2r, 3r) where the texture is weak (subpixel_refiner.hpp):
+  // about 2x the refinement's instructions on the bench pair (its background wall grows too)
+  bool grow_subsets = false;
   double min_zncc = 0.8;        // refined matches below are rejected
   GlobalStage global_stage = GlobalStage::Auto;
   double global_below = 0.2;    // Auto: consistent matches / min(reference, current features)

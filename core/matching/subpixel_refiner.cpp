@@ -24,18 +24,20 @@ cv::Vec<double, 6> from_warp(const Warp& w) {
 }  // namespace
 
 SubpixelRefiner::SubpixelRefiner(int subset_radius, int max_width, int max_height,
-                                 size_t max_features, int threads)
-    : radius_(subset_radius), radii_{subset_radius, subset_radius + subset_radius / 2, 2 * subset_radius, 3 * subset_radius},
+                                 size_t max_features, int threads, bool grow)
+    : radius_(subset_radius),
+      radii_{subset_radius, subset_radius + subset_radius / 2, 2 * subset_radius, 3 * subset_radius},
+      levels_(grow ? kLevels : 1),
       subsets_(max_features) {
   ref_buf_.create(max_height, max_width, CV_8U);
   cur_.reserve(max_width, max_height);
-  for (int level = 0; level < kLevels; ++level) {
+  for (int level = 0; level < levels_; ++level) {
     const int side_l = side(level), stride_l = stride(level);
     dx_[level].assign(size_t(side_l) * size_t(stride_l), 0.f);
     for (int row = 0; row < side_l; ++row)
       for (int k = 0; k < side_l; ++k) dx_[level][size_t(row * stride_l + k)] = float(k - radii_[level]);
   }
-  const size_t n = dx_[kLevels - 1].size();
+  const size_t n = dx_[levels_ - 1].size();
   scratch_.assign(size_t(std::max(1, threads)), Scratch{std::vector<float>(n), std::vector<float>(n),
                                                         std::vector<float>(n), std::vector<float>(n)});
 }
@@ -113,7 +115,7 @@ void SubpixelRefiner::prepare_subset(Subset& s, Scratch& w) const {
   s.level = 0;
   s.valid = prepare_level(s, w);
   const double var = 2 * kAssumedNoiseDn * kAssumedNoiseDn, limit = kGrowAbovePx * kGrowAbovePx;
-  while (s.valid && s.level + 1 < kLevels && var * std::max(s.h_inv(0, 0), s.h_inv(3, 3)) > limit) {
+  while (s.valid && s.level + 1 < levels_ && var * std::max(s.h_inv(0, 0), s.h_inv(3, 3)) > limit) {
     const int r = radii_[s.level + 1] + 2;  // the larger subset and its gradients' taps inside the image
     if (s.centre.x < r || s.centre.y < r || s.centre.x >= ref_.cols - r || s.centre.y >= ref_.rows - r) break;
     Subset grown = s;

@@ -19,7 +19,8 @@
 // prepare_reference() each subset's noise-only sigma, sqrt(2 kAssumedNoiseDn^2 H^-1) in u and
 // v, is predicted from its Hessian; above kGrowAbovePx the subset grows to the next radius
 // of r, 3r/2, 2r (the largest whose subset lies inside the image), so the refinement costs
-// more only where the texture needs it. radius(id) says the radius a feature uses.
+// more only where the texture needs it (MatcherConfig::grow_subsets; off by default). radius(id)
+// says the radius a feature uses.
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -50,7 +51,9 @@ class SubpixelRefiner {
   static constexpr double kAssumedNoiseDn = 2.5;  // grey noise per image (sensor + JPEG) for the prediction
   static constexpr double kGrowAbovePx = 0.01;    // predicted noise-only sigma of u or v that grows the subset
 
-  SubpixelRefiner(int subset_radius, int max_width, int max_height, size_t max_features, int threads);
+  // grow: subsets grow where the texture is weak (above); false: every subset has subset_radius
+  SubpixelRefiner(int subset_radius, int max_width, int max_height, size_t max_features, int threads,
+                  bool grow = false);
 
   // grey CV_8U; one subset per keypoint, centred on the rounded keypoint. Keypoints must
   // lie at least border() px inside the image (FeatureDetector drops the others).
@@ -99,6 +102,7 @@ class SubpixelRefiner {
 
   int radius_;
   int radii_[kLevels];
+  int levels_;  // 1 without growth
   cv::Mat ref_, ref_buf_;         // reference grey (CV_8U copy), reserved
   BoundedVector<Subset> subsets_;
   BsplineImage cur_;

@@ -1,7 +1,9 @@
-// The sub-pixel error budget on the harder wood simulator (issue 12 item 4), an experiment
-// run by hand, not in CI (DISABLED_: ~1 min per variant at 5 MP):
-//   build/tests/e2e_subpixel_budget_test --gtest_also_run_disabled_tests
-//   RGBDMON_BUDGET=wood,nojpeg,... selects the simulator variants (default: all)
+// The sub-pixel error budget on the harder wood simulator (issue 12 item 4), part of
+// e2e_precision_test (not under qemu). HarderWoodGrownSubsets guards the figures of
+// docs/matching.md; DISABLED_HarderWoodPair is the experiment, run by hand (~15 s a variant):
+//   build/tests/e2e_precision_test --gtest_filter='SubpixelBudget.*' --gtest_also_run_disabled_tests
+//   RGBDMON_BUDGET=wood,nojpeg,... selects the simulator variants (default: all),
+//   RGBDMON_BUDGET_RADII=10,15,20 the subset radii, RGBDMON_BUDGET_GROW=1 the subset growth
 // For each variant it renders the harder wood pair (reference + 7.96 mm load, no pole),
 // matches the two images with ImageMatcher and scores every match on the beam interior
 // against the simulator's truth: the median 2D error, the median 2D sigma the refiner
@@ -81,7 +83,7 @@ bool selected(const char* name) {
 
 void score(const char* variant, const char* method, const hal::sim::SceneTruth& truth,
            const rgbdmon_test::LoadedEpoch& ref, const rgbdmon_test::LoadedEpoch& cur,
-           const core::matching::MatcherConfig& mc) {
+           const core::matching::MatcherConfig& mc, double* median_err = nullptr, size_t* interior = nullptr) {
   core::matching::ImageMatcher m(mc, ref.grey.cols, ref.grey.rows);
   ASSERT_TRUE(m.prepare_reference(ref.grey, cv::Mat()).ok());
   core::BoundedVector<core::matching::Match> out(size_t(mc.max_features));
@@ -109,6 +111,14 @@ void score(const char* variant, const char* method, const hal::sim::SceneTruth& 
     bias_u[std::min(9, int(fu * 10))] += du, ++count_u[std::min(9, int(fu * 10))];
     bias_v[std::min(9, int(fv * 10))] += dv, ++count_v[std::min(9, int(fv * 10))];
   }
+  long work[2] = {};  // sum of subset areas over all matches: at the base radius, as chosen
+  for (const auto& x : out) {
+    const long side = 2 * m.reference_radius(x.id) + 1, base = 2 * mc.subset_radius + 1;
+    work[0] += base * base;
+    work[1] += side * side;
+  }
+  std::printf("[ budget ] %-10s %-14s subset area of all %zu matches: %.2f x the base\n", variant, method, out.size(),
+              double(work[1]) / double(work[0]));
   double mu = 0, mv = 0, su = 0, sv = 0;
   for (size_t i = 0; i < eu.size(); ++i) mu += eu[i], mv += ev[i];
   mu /= double(eu.size()), mv /= double(ev.size());
@@ -118,6 +128,8 @@ void score(const char* variant, const char* method, const hal::sim::SceneTruth& 
               "u mean %+.4f sd %.4f, v mean %+.4f sd %.4f; truth round trip max %.5f px; radii r/1.5r/2r/3r %d/%d/%d/%d\n",
               variant, method, err.size(), out.size(), median(err), median(sig), mu, su, mv, sv,
               trip.empty() ? NAN : *std::max_element(trip.begin(), trip.end()), radii[0], radii[1], radii[2], radii[3]);
+  if (median_err) *median_err = median(err);
+  if (interior) *interior = err.size();
   std::printf("[ budget ] %-10s %-14s bias u by frac:", variant, method);
   for (int k = 0; k < 10; ++k) std::printf(" %+.3f", count_u[k] ? bias_u[k] / count_u[k] : NAN);
   std::printf("\n[ budget ] %-10s %-14s bias v by frac:", variant, method);
@@ -151,10 +163,36 @@ TEST(SubpixelBudget, DISABLED_HarderWoodPair) {
       mc.subset_radius = int(std::strtol(p, &end, 10));
       if (end == p) break;
       char method[32];
-      std::snprintf(method, sizeof method, "r%d", mc.subset_radius);
+      mc.grow_subsets = std::getenv("RGBDMON_BUDGET_GROW") != nullptr;
+      std::snprintf(method, sizeof method, "r%d%s", mc.subset_radius, mc.grow_subsets ? " grown" : "");
       ASSERT_NO_FATAL_FAILURE(score(v.name, method, truth, ref, cur, mc));
       p = *end ? end + 1 : end;
     }
     fs::remove_all(dir);
   }
+}
+
+TEST(SubpixelBudget, HarderWoodGrownSubsets) {
+  // measured: 0.0489 px median with 21 x 21 subsets, 0.0234 px grown (docs/matching.md)
+  hal::sim::SimConfig sc = harder();
+  const fs::path dir = fs::temp_directory_path() / ("rgbdmon-budget-grown-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  hal::sim::Simulator sim(sc);
+  std::vector<hal::sim::EpochReport> reports;
+  ASSERT_TRUE(sim.run(dir, reports).ok());
+  const hal::sim::SceneTruth truth = sim.scene_truth();
+  rgbdmon_test::LoadedEpoch ref(100000), cur(100000);
+  ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-00", ref));
+  ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-01", cur));
+  core::matching::MatcherConfig mc;
+  mc.threads = 2;
+  double fixed = NAN, grown = NAN;
+  size_t n_fixed = 0, n_grown = 0;
+  ASSERT_NO_FATAL_FAILURE(score("wood", "r10", truth, ref, cur, mc, &fixed, &n_fixed));
+  mc.grow_subsets = true;
+  ASSERT_NO_FATAL_FAILURE(score("wood", "r10 grown", truth, ref, cur, mc, &grown, &n_grown));
+  fs::remove_all(dir);
+  EXPECT_LT(fixed, 0.058);
+  EXPECT_LT(grown, 0.028);
+  EXPECT_GE(n_grown, 1300u);
 }
