@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,29 @@ void score(const char* variant, const char* method, const hal::sim::SceneTruth& 
   std::printf("\n");
 }
 
+// The harder pair of `sc` rendered into a scratch folder and read back (the folder is removed
+// by the destructor).
+struct RenderedPair {
+  fs::path dir;
+  std::optional<hal::sim::SceneTruth> truth;
+  rgbdmon_test::LoadedEpoch ref{100000}, cur{100000};
+  ~RenderedPair() {
+    if (!dir.empty()) fs::remove_all(dir);
+  }
+};
+
+void render_pair(const hal::sim::SimConfig& sc, const std::string& name, RenderedPair& out) {
+  ASSERT_TRUE(hal::sim::Simulator::validate(sc).ok());
+  out.dir = fs::temp_directory_path() / ("rgbdmon-budget-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(out.dir);
+  hal::sim::Simulator sim(sc);
+  std::vector<hal::sim::EpochReport> reports;
+  ASSERT_TRUE(sim.run(out.dir, reports).ok());
+  out.truth.emplace(sim.scene_truth());
+  ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(out.dir / "epoch-00", out.ref));
+  ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(out.dir / "epoch-01", out.cur));
+}
+
 }  // namespace
 
 TEST(SubpixelBudget, DISABLED_HarderWoodPair) {
@@ -144,17 +168,8 @@ TEST(SubpixelBudget, DISABLED_HarderWoodPair) {
     if (!selected(v.name)) continue;
     hal::sim::SimConfig sc = harder();
     v.apply(sc);
-    ASSERT_TRUE(hal::sim::Simulator::validate(sc).ok());
-    const fs::path dir = fs::temp_directory_path() / (std::string("rgbdmon-budget-") + v.name + "-" +
-                                                      std::to_string(getpid()));
-    fs::remove_all(dir);
-    hal::sim::Simulator sim(sc);
-    std::vector<hal::sim::EpochReport> reports;
-    ASSERT_TRUE(sim.run(dir, reports).ok());
-    const hal::sim::SceneTruth truth = sim.scene_truth();
-    rgbdmon_test::LoadedEpoch ref(100000), cur(100000);
-    ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-00", ref));
-    ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-01", cur));
+    RenderedPair pair;
+    ASSERT_NO_FATAL_FAILURE(render_pair(sc, v.name, pair));
     core::matching::MatcherConfig mc;
     mc.threads = 2;
     const char* radii = std::getenv("RGBDMON_BUDGET_RADII");
@@ -165,33 +180,23 @@ TEST(SubpixelBudget, DISABLED_HarderWoodPair) {
       char method[32];
       mc.grow_subsets = std::getenv("RGBDMON_BUDGET_GROW") != nullptr;
       std::snprintf(method, sizeof method, "r%d%s", mc.subset_radius, mc.grow_subsets ? " grown" : "");
-      ASSERT_NO_FATAL_FAILURE(score(v.name, method, truth, ref, cur, mc));
+      ASSERT_NO_FATAL_FAILURE(score(v.name, method, *pair.truth, pair.ref, pair.cur, mc));
       p = *end ? end + 1 : end;
     }
-    fs::remove_all(dir);
   }
 }
 
 TEST(SubpixelBudget, HarderWoodGrownSubsets) {
   // measured: 0.0489 px median with 21 x 21 subsets, 0.0234 px grown (docs/matching.md)
-  hal::sim::SimConfig sc = harder();
-  const fs::path dir = fs::temp_directory_path() / ("rgbdmon-budget-grown-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  hal::sim::Simulator sim(sc);
-  std::vector<hal::sim::EpochReport> reports;
-  ASSERT_TRUE(sim.run(dir, reports).ok());
-  const hal::sim::SceneTruth truth = sim.scene_truth();
-  rgbdmon_test::LoadedEpoch ref(100000), cur(100000);
-  ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-00", ref));
-  ASSERT_NO_FATAL_FAILURE(rgbdmon_test::load_epoch(dir / "epoch-01", cur));
+  RenderedPair pair;
+  ASSERT_NO_FATAL_FAILURE(render_pair(harder(), "grown", pair));
   core::matching::MatcherConfig mc;
   mc.threads = 2;
   double fixed = NAN, grown = NAN;
   size_t n_fixed = 0, n_grown = 0;
-  ASSERT_NO_FATAL_FAILURE(score("wood", "r10", truth, ref, cur, mc, &fixed, &n_fixed));
+  ASSERT_NO_FATAL_FAILURE(score("wood", "r10", *pair.truth, pair.ref, pair.cur, mc, &fixed, &n_fixed));
   mc.grow_subsets = true;
-  ASSERT_NO_FATAL_FAILURE(score("wood", "r10 grown", truth, ref, cur, mc, &grown, &n_grown));
-  fs::remove_all(dir);
+  ASSERT_NO_FATAL_FAILURE(score("wood", "r10 grown", *pair.truth, pair.ref, pair.cur, mc, &grown, &n_grown));
   EXPECT_LT(fixed, 0.058);
   EXPECT_LT(grown, 0.028);
   EXPECT_GE(n_grown, 1300u);
