@@ -225,7 +225,7 @@ TEST(Precision, SimulatedSx10BeamAt5m) {
   // 0.028-0.092 mm; 0 of 12,856-13,173 rows >= 5 sigma (213-256 flagged `warp`)
   b.min_on_beam = 3500;
   b.max_sd_mm = 0.008;
-  b.max_px_median = 0.05;
+  b.max_px_median = 0.013;  // measured 0.0097-0.0100 px
   b.max_abs_dh_mm = 0.12;
   b.max_z_over_fraction = 0.0002;
   run_beam(sc, dir, b);
