@@ -144,6 +144,17 @@ TEST_F(Cli, ProcessWithEveryDetector) {
                         "non-free");
 }
 
+TEST_F(Cli, ProcessWithGrownSubsets) {
+  const fs::path out = g_dir / "out-grow";
+  const Outcome r = run("process --reference " + ref() + " --current " + cur() + " --out " + out.string() +
+                        " --no-pictures --grow-subsets");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream csv(out / "displacements.csv");
+  int rows = -1;  // the header
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_GT(rows, 200);
+}
+
 TEST_F(Cli, FuseWritesDepthTiffAndRoi) {
   const fs::path out = g_dir / "out-fuse";
   const Outcome r = run("fuse " + ref() + " --out " + out.string());
