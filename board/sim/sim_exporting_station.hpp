@@ -62,6 +62,7 @@ class SimExportingStation final : public hal::instrument::MultiStation {
   core::Status<hal::instrument::InstrumentError> delete_image(const hal::instrument::DownloadedImage& i) override {
     return driver_.delete_image(i);
   }
+  void watch_downloads(core::ProgressMeter* meter) override { driver_.watch_downloads(meter); }
 
  private:
   hal::instrument::MultiStation& driver_;

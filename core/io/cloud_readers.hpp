@@ -32,11 +32,18 @@ IoStatus read_e57(FileName file, std::string_view data, PointCloud& out);  // e5
 
 // Stores the world point (x, y, z) as a float offset from out.origin (the difference is
 // formed in double) and in *out.extent if set; false when the reserved capacity is full.
+// Every 4096 points it advances *out.progress (announce_points() gave the total).
 inline bool push_world(PointCloud& out, double x, double y, double z) {
   if (out.extent) out.extent->add(x, y, z);
+  if (out.progress && (out.points.size() & 4095u) == 4095u) out.progress->advance_to(out.points.size() + 1);
   return out.points.try_emplace(static_cast<float>(x - out.origin.x()),
                                 static_cast<float>(y - out.origin.y()),
                                 static_cast<float>(z - out.origin.z()));
+}
+
+// The number of points the file announces (its header), for *out.progress.
+inline void announce_points(PointCloud& out, uint64_t points) {
+  if (out.progress) out.progress->begin(points);
 }
 
 // "<file>:<line>: <what>" for ascii formats.

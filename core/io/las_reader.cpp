@@ -17,6 +17,7 @@ IoStatus read_las(FileName file, std::string_view data, PointCloud& out) {
                 strprintf("%s: byte %zu: %llu points, more than the reserved capacity of %zu",
                           file.c_str(), h->count_field,
                           static_cast<unsigned long long>(h->points), out.points.capacity()));
+  announce_points(out, h->points);
   const auto* p = reinterpret_cast<const unsigned char*>(data.data()) + h->point_offset;
   for (uint64_t i = 0; i < h->points; ++i, p += h->record_length) {
     const double x = h->world(0, load_le<int32_t>(p));

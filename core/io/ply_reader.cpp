@@ -282,6 +282,7 @@ IoStatus read_ply(FileName file, std::string_view data, PointCloud& out) {
     return fail(IoError::CapacityExceeded,
                 strprintf("%s: %zu vertices, more than the reserved capacity of %zu", file.c_str(),
                           n, out.points.capacity()));
+  announce_points(out, n);
   return h.format == PlyHeader::Format::Ascii ? read_ascii(file, data, h, out)
                                               : read_binary(file, data, h, out);
 }

@@ -51,7 +51,9 @@ IoStatus read_point_cloud(const char* file, PointCloud& out) {
   if (out.extent) out.extent->clear();
   MappedFile mapped;
   if (auto s = mapped.open(file); !s) return s;
+  if (out.progress) out.progress->begin(0);  // the readers that know the count say it
   IoStatus s = reader(file, mapped.text(), out);
+  if (out.progress) out.progress->end();
   if (!s) {
     out.points.clear();
     if (out.extent) out.extent->clear();

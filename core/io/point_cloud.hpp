@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/common/bounded_vector.hpp"
+#include "core/common/progress_meter.hpp"
 #include "core/io/cloud_extent.hpp"
 #include "core/io/io_error.hpp"
 
@@ -18,6 +19,10 @@ struct PointCloud {
   // When set, read_point_cloud() also records every point read into *extent, in double
   // (count, first point, bounds exactly as the file gives them; `rgbdmon info`).
   CloudExtent* extent = nullptr;
+  // When set, read_point_cloud() reports the points read of the points the file announces
+  // (PLY, LAS: their headers' counts; other formats: total 0, not known), every 4096 points,
+  // on the reading thread; end() when the read is over.
+  core::ProgressMeter* progress = nullptr;
 
   explicit PointCloud(size_t capacity = 0) : points(capacity) {}
   Eigen::Vector3d world(size_t i) const { return origin + points[i].cast<double>(); }

@@ -211,9 +211,12 @@ Status<MatchError> ImageMatcher::match(const cv::Mat& grey, const cv::Mat& mask,
     return fail(MatchError::CapacityExceeded, strprintf("%zu matches exceed the capacity", n));
   const double zncc_min = cfg_.min_zncc;
   DeadlineWatch watch(deadline);
+  core::ProgressMeter* const meter = progress_;
+  if (meter) meter->begin(n);
   auto body = [&](int thread, size_t b, size_t e) {
     size_t i = b;
     for (; i < e && !watch.stop(i - b); ++i) {
+      if (meter && i > b && (i - b) % DeadlineWatch::kStride == 0) meter->advance(DeadlineWatch::kStride);
       const Candidate& c = s.candidates[i];
       const double u0 = double(c.cur_pt.x) - c.ref_pt.x, v0 = double(c.cur_pt.y) - c.ref_pt.y;
       Refinement& r = s.results[i];
@@ -221,6 +224,7 @@ Status<MatchError> ImageMatcher::match(const cv::Mat& grey, const cv::Mat& mask,
                       std::hypot(r.u - u0, r.v - v0) <= kMaxRefinementMovePx;
     }
     watch.finished(i - b);
+    if (meter && i > b) meter->advance((i - b - 1) % DeadlineWatch::kStride + 1);
   };
   s.pool.run(n, body);
   if (watch.stopped())

@@ -17,6 +17,7 @@
 #include <span>
 
 #include "core/common/deadline.hpp"
+#include "core/common/progress_meter.hpp"
 #include "core/matching/matching.hpp"
 #include "core/matching/worker_pool.hpp"
 
@@ -40,6 +41,10 @@ class ImageMatcher {
                            MatchStats& stats, const Deadline& deadline = {},
                            std::span<const cv::Point2f> predicted = {});
 
+  // Where match() reports its refinement: begin(candidates), then the features refined
+  // (every 64, from the worker threads: no observer on it); nullptr = nowhere.
+  void set_progress(core::ProgressMeter* meter) { progress_ = meter; }
+
   const MatcherConfig& config() const { return cfg_; }
   // The prepared reference features: their count and integer subset centres (the positions
   // reported as Match::ref_u / ref_v for Match::id).
@@ -57,6 +62,7 @@ class ImageMatcher {
   // the global stage: warps the current image into s_->warped; false if it found no model
   Status<MatchError> global_stage(const cv::Mat& grey, const cv::Mat& mask, MatchStats& stats);
   State* s_ = nullptr;  // all buffers, reserved in the constructor
+  core::ProgressMeter* progress_ = nullptr;
 };
 
 }  // namespace core::matching

@@ -154,7 +154,25 @@ cv::Mat feature_mask(const cv::Mat& scan_roi, const cv::Mat* user, cv::Mat& buff
 
 }  // namespace
 
+double EpochProcessor::progress() const {
+  switch (Stage(stage_.load(std::memory_order_relaxed))) {
+    case Stage::Idle: return NAN;
+    case Stage::RefFusion: return 0.0;
+    case Stage::RefFeatures: return 0.4;
+    case Stage::RefFits: return 0.9;
+    case Stage::Fusion: return 0.0;
+    case Stage::Matching: {  // the refinement once the matcher began it
+      const double f = refined_.fraction();
+      return std::isnan(f) ? 0.2 : 0.4 + 0.5 * f;
+    }
+    case Stage::Fits: return 0.9;
+  }
+  return NAN;
+}
+
 Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref, const Deadline& deadline) {
+  const Running running{this};
+  enter(Stage::RefFusion);
   if (auto st = check_input(ref, cfg_.capacities, "reference"); !st) return st;
   State& s = *s_;
   s.has_reference = false;
@@ -192,12 +210,14 @@ Status<PipelineError> EpochProcessor::set_reference(const EpochInput& ref, const
     s.matcher.emplace(mc, cfg_.capacities.max_width, cfg_.capacities.max_height);
   }
 
+  enter(Stage::RefFeatures);
   if (auto st = s.matcher->prepare_reference(*ref.grey, feature_mask(s.fusion.roi(), ref.roi, s.mask)); !st)
     return fail(PipelineError::Matching, strprintf("reference epoch %s (%s): %s", ref.meta->epoch.c_str(),
                                                    image_file_of(ref).c_str(), st.message().c_str()));
   if (deadline.expired()) return time_limit(deadline, "the reference features");
   // D of every reference feature, before the fusion's buffers go to the current epochs
   const auto nref = size_t(s.matcher->reference_features());
+  enter(Stage::RefFits);
   DeadlineWatch watch(deadline);
   auto fit = [&](int, size_t b, size_t e) {
     size_t i = b;
@@ -244,6 +264,8 @@ analysis::SummaryStats column_stats(const core::BoundedVector<displacement::Poin
 }  // namespace
 
 Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult& out, const Deadline& deadline) {
+  const Running running{this};
+  enter(Stage::Fusion);
   State& s = *s_;
   if (!s.has_reference) return fail(PipelineError::NoReference, "no reference epoch set");
   if (auto st = check_input(cur, cfg_.capacities, "current"); !st) return st;
@@ -265,6 +287,7 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
   if (deadline.expired()) return time_limit(deadline, "fusion");
 
   const auto t_match = Clock::now();
+  enter(Stage::Matching);
   const auto& cam = cur.meta->camera;
   // The prediction: each reference feature's 3D point (its D, else the median D along its
   // ray) projected into the current camera, so that the motion gate bounds the structure's
@@ -287,6 +310,8 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
     }
     predicted = std::span<const cv::Point2f>(s.predicted.data(), nref);
   }
+  refined_.begin(0);
+  s.matcher->set_progress(&refined_);
   if (auto st = s.matcher->match(*cur.grey, feature_mask(s.fusion.roi(), cur.roi, s.mask), s.matches,
                                 out.match_stats, deadline, predicted);
       !st) {
@@ -297,6 +322,7 @@ Status<PipelineError> EpochProcessor::process(const EpochInput& cur, EpochResult
   out.times.matching_s = seconds_since(t_match);
 
   const auto t_disp = Clock::now();
+  enter(Stage::Fits);
   const geometry::Vec3& c_ref = s.ref_camera.center();
   const geometry::Vec3& c_cur = cam.center();
   // D of the matches in the current epoch, split over the matcher's threads

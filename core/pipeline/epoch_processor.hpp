@@ -19,12 +19,20 @@
 // that does not pass changes no result. After a stop the processor takes the next epoch
 // (a stopped set_reference() leaves no reference).
 //
+// How far the running call got, for a watcher on any thread: progress() (relaxed atomics, no
+// lock): the stages as parts of the whole (process: fusion 0-20 %, descriptor matching to
+// 40 %, refinement 40-90 % by features refined of the candidates, the D fits and the rest
+// to 100 %; set_reference: fusion 0-40 %, the reference features to 90 %, the D fits);
+// NaN when no call runs.
+//
 // All buffers are reserved in the constructor from the capacities; processing an epoch
 // does not grow the heap (OpenCV's internal temporaries aside, measured by scripts/bench).
+#include <atomic>
 #include <memory>
 #include <opencv2/core.hpp>
 
 #include "core/common/deadline.hpp"
+#include "core/common/progress_meter.hpp"
 #include "core/fusion/depth_fusion.hpp"
 #include "core/io/epoch_bundle.hpp"
 #include "core/io/point_cloud.hpp"
@@ -90,11 +98,22 @@ class EpochProcessor {
   // The last fused scan: the current epoch's after process(), the reference's before.
   const fusion::DepthFusion& fusion() const;
   const ProcessorConfig& config() const { return cfg_; }
+  // 0..1 of the running set_reference() or process(); NaN when none runs.
+  double progress() const;
 
  private:
   struct State;
+  enum class Stage : int { Idle, RefFusion, RefFeatures, RefFits, Fusion, Matching, Fits };
+  // The running call's stage (on its thread), to be read on any thread.
+  void enter(Stage st) { stage_.store(int(st), std::memory_order_relaxed); }
+  struct Running {  // Idle again when the call returns
+    EpochProcessor* p;
+    ~Running() { p->enter(Stage::Idle); }
+  };
   ProcessorConfig cfg_;
   std::unique_ptr<State> s_;
+  std::atomic<int> stage_{0};
+  core::ProgressMeter refined_;  // the matcher's refinement (ImageMatcher::set_progress)
 };
 
 }  // namespace core::pipeline

@@ -21,6 +21,7 @@
 #include "core/report/summary_json.hpp"
 #include "firmware/commands/commands.hpp"
 #include "firmware/commands/common_options.hpp"
+#include "firmware/cycle/progress.hpp"
 #include "firmware/version.hpp"
 
 namespace firmware::commands {
@@ -32,9 +33,11 @@ const char* kName = "process";
 
 // Progress on a terminal (stderr a tty): the pipeline reads its Deadline's clock between
 // its stages and every 64 items of its loops; this clock, with no limit, also prints the
-// stage and the time since the start at most once a second (on the calling thread only:
-// worker threads just read the clock). Nothing is allocated.
+// stage, the time since the start and how far the processor got (EpochProcessor::progress)
+// at most once a second (on the calling thread only: worker threads just read the clock),
+// in the cycle's words (format_progress). Nothing is allocated.
 struct ProgressClock {
+  const core::pipeline::EpochProcessor* processor = nullptr;
   const char* stage = "";
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start;
   std::thread::id thread = std::this_thread::get_id();
@@ -44,8 +47,10 @@ struct ProgressClock {
     const auto t = std::chrono::steady_clock::now();
     if (std::this_thread::get_id() == p.thread && t - p.last >= std::chrono::seconds(1)) {
       p.last = t;
-      std::fprintf(stderr, "rgbdmon process: %s: %.0f s elapsed\n", p.stage,
-                   std::chrono::duration<double>(t - p.start).count());
+      const cycle::Progress now{p.stage, std::chrono::duration_cast<std::chrono::milliseconds>(t - p.start),
+                                p.processor ? p.processor->progress() : NAN};
+      char text[96];
+      std::fprintf(stderr, "rgbdmon process: %s\n", cycle::format_progress(now, text, sizeof text));
     }
     return t.time_since_epoch();
   }
@@ -141,6 +146,7 @@ int process_main(int argc, char** argv) {
   const core::pipeline::EpochInput ref_in{&ref.meta, &ref.grey, &ref.cloud, roi.empty() ? nullptr : &roi};
   const core::pipeline::EpochInput cur_in{&cur.meta, &cur.grey, &cur.cloud, roi.empty() ? nullptr : &roi};
   ProgressClock progress;
+  progress.processor = &proc;
   const bool tty = isatty(STDERR_FILENO);
   if (auto st = proc.set_reference(ref_in, tty ? progress.deadline("reference") : core::Deadline{}); !st)
     return error(st.message());

@@ -15,6 +15,7 @@ StepStatus AcquireStep::run(StepContext& c) {
   if (dev.instrument->capabilities().image_download)
     if (auto st = c.download.fetch(*dev.instrument); !st) {
       drop_unpaired_export(c);
+      if (c.cancelled()) return fail(ControlError::Failed, StepContext::kCancelled);
       return fail(from_instrument(st.code()), "image download: " + st.message());
     }
   if (dev.step_clock->now() - t0 > t.image)

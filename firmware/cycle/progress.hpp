@@ -13,9 +13,11 @@ struct Progress {
   const char* step = "";               // to_string(CycleState)
   std::chrono::milliseconds elapsed{0};  // since the step started
   double fraction = NAN;               // 0..1, NaN = not known
+  const char* part = nullptr;          // what the fraction counts within the step ("image", "scan"), or none
 };
 
-// "process: 12 s elapsed, 40 % done" ("acquire: 3 s elapsed" without a fraction) into
+// "process: 12 s elapsed, 40 % done", "image and scan: 3 s elapsed, image 60 % done"
+// ("image and scan: 3 s elapsed" without a fraction) into
 // `buf` (no allocation); returns buf. The same words on the console and on stderr.
 const char* format_progress(const Progress& p, char* buf, size_t size);
 

@@ -30,6 +30,15 @@ void StepContext::reserve() {
     meta_reader.require_image(false);  // the export's image file is the downloaded one
   }
   cloud = core::io::PointCloud(size_t(cap.scan_points));
+  const auto offer = [](void* p) {  // a line if one is due; a cancelled epoch stops the transfer
+    auto* c = static_cast<StepContext*>(p);
+    c->progress();
+    return !c->cancelled();
+  };
+  image_meter.set_observer(offer, this);
+  scan_meter.set_observer(offer, this);
+  cloud.progress = &scan_meter;
+  dev.instrument->watch_downloads(&image_meter);
   meta.sensors.reserve(8);
   event_.time.reserve(32);
   event_.message.reserve(512);
@@ -62,7 +71,8 @@ core::Deadline StepContext::step_deadline(std::chrono::milliseconds limit, bool 
   const auto watched = [](const void* p) {
     auto* c = static_cast<StepContext*>(const_cast<void*>(p));
     if (c->cancelled()) return core::Deadline::Ticks::max();
-    if (std::this_thread::get_id() == c->cycle_thread) c->progress();  // worker threads only read the clock
+    if (std::this_thread::get_id() == c->cycle_thread)  // worker threads only read the clock
+      c->progress(c->processor ? c->processor->progress() : NAN);
     return c->dev.step_clock->now().time_since_epoch();
   };
   const auto until = limit.count() > 0 ? step_start.time_since_epoch() + limit : core::Deadline::Ticks::max();
@@ -70,11 +80,19 @@ core::Deadline StepContext::step_deadline(std::chrono::milliseconds limit, bool 
 }
 
 void StepContext::progress(double fraction) {
-  if (!progress_sink || settings.progress.count() <= 0) return;
+  if (!progress_sink || settings.progress.count() <= 0 || cancelled()) return;  // none after a cancel
   const auto now = dev.step_clock->now();
   if (now - last_progress < settings.progress) return;
   last_progress = now;
-  progress_sink({to_string(state), std::chrono::duration_cast<std::chrono::milliseconds>(now - step_start), fraction});
+  const char* part = nullptr;
+  if (std::isnan(fraction))
+    for (auto [meter, name] : {std::pair{&image_meter, "image"}, std::pair{&scan_meter, "scan"}})
+      if (!std::isnan(meter->fraction())) {
+        fraction = meter->fraction();
+        part = name;
+      }
+  progress_sink(
+      {to_string(state), std::chrono::duration_cast<std::chrono::milliseconds>(now - step_start), fraction, part});
 }
 
 core::pipeline::EpochInput StepContext::input() const {

@@ -18,6 +18,7 @@
 
 #include "core/common/deadline.hpp"
 #include "core/common/path_buffer.hpp"
+#include "core/common/progress_meter.hpp"
 #include "firmware/config/config.hpp"
 #include "core/io/epoch_meta_reader.hpp"
 #include "core/io/point_cloud.hpp"
@@ -57,8 +58,9 @@ struct StepContext {
   core::Deadline step_deadline(std::chrono::milliseconds limit, bool watch = false);
   // The loaded bundle as the pipeline's input.
   core::pipeline::EpochInput input() const;
-  // The running step's progress (fraction NaN = not known) to the owner's sink, at most once
-  // per settings.progress; the first a full interval after the step started.
+  // The running step's progress to the owner's sink, at most once per settings.progress; the
+  // first a full interval after the step started. fraction NaN: that of the transfer that
+  // runs (image_meter, scan_meter; else not known).
   void progress(double fraction = NAN);
   // The running epoch was asked to stop (EpochCycle::cancel()); steps that wait or compute
   // long check it and fail with kCancelled.
@@ -77,6 +79,10 @@ struct StepContext {
   std::function<void(const Progress&)> progress_sink;  // EpochCycle::set_progress
   std::atomic<bool> cancel{false};           // set from a signal handler or the console
   std::thread::id cycle_thread;              // the thread that runs the steps (start())
+  // How far the running step's transfers got: the instrument's image download (blocks, its
+  // watch_downloads()) and the scan file's read (points, cloud.progress); advanced on the
+  // cycle's thread, whose every advance offers progress() a line (reserve()).
+  core::ProgressMeter image_meter, scan_meter;
 
   // The schedule and the appliance's state.
   CycleState state = CycleState::Sleeping;

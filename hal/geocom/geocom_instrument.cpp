@@ -355,6 +355,14 @@ core::Status<InstrumentError> GeoComInstrument::download_blocks(DownloadedImage&
   const size_t bs = static_cast<size_t>(config_.block_size);
   const Budget per_block{config_.block_timeout, config_.block_retries};
   size_t got = 0;
+  // Blocks received of the file's blocks, for the watcher; nothing known once it is over.
+  struct MeterScope {
+    core::ProgressMeter* m;
+    ~MeterScope() {
+      if (m) m->end();
+    }
+  } meter{download_meter_};
+  if (meter.m) meter.m->begin(static_cast<std::uint64_t>(std::max(*blocks, 0LL)));
   for (long long b = 1; b <= *blocks; ++b) {
     auto r = call(kFtrDownload, [&](auto& q) { q.add_int(b); }, per_block);
     if (!r.ok() && rc_is(last_rc_, GeoComRc::FtrMissingSetup)) {
@@ -384,6 +392,8 @@ core::Status<InstrumentError> GeoComInstrument::download_blocks(DownloadedImage&
                         strprintf("GeoCOM RPC %u on %s: block of %zu bytes (length field %s), expected %zu",
                                   kFtrDownload, port_.path().c_str(), *n, std::string(f.raw(1)).c_str(), expect)));
     got += *n;
+    if (meter.m && !meter.m->advance_to(static_cast<std::uint64_t>(b)) && b < *blocks)
+      return abort(fail(InstrumentError::Stopped, strprintf("%s: image download stopped by the caller", port_.path().c_str())));
   }
   (void)call(kFtrAbortDownload);  // ends the download sequence (the manual's last step)
   return {};

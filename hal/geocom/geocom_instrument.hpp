@@ -93,6 +93,7 @@ class GeoComInstrument final : public instrument::MultiStation {
   core::Status<InstrumentError> set_atmosphere(double temperature_c, double pressure_hpa) override;
   core::Result<DownloadedImage, InstrumentError> download_image(std::span<uint8_t> buffer) override;
   core::Status<InstrumentError> delete_image(const DownloadedImage& image) override;
+  void watch_downloads(core::ProgressMeter* meter) override { download_meter_ = meter; }
 
   int dropped_replies() const { return dropped_; }  // replies to other transactions
   int resumed_downloads() const { return resumed_; }  // FTR setups renewed after a lost line
@@ -122,6 +123,7 @@ class GeoComInstrument final : public instrument::MultiStation {
   serial::SerialPort& port_;
   clock::Clock& clock_;
   GeoComConfig config_;
+  core::ProgressMeter* download_meter_ = nullptr;  // blocks received / blocks (watch_downloads)
   codec::GeoComRequest request_;
   codec::GeoComParser parser_{codec::GeoComKind::Reply};
   uint16_t trid_ = 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/common/progress_meter.hpp"
 #include "core/common/result.hpp"
 
 namespace hal::instrument {
@@ -25,6 +26,7 @@ enum class InstrumentError {
   Instrument,        // any other non-OK return code (named in the message)
   NotSupported,      // capability missing (no motor, no camera, no image download)
   Capacity,          // a downloaded file larger than the buffer reserved for it
+  Stopped,           // the caller asked a download to stop (its ProgressMeter's observer)
 };
 
 struct Capabilities {
@@ -95,6 +97,10 @@ class MultiStation {
     return not_supported("image download");
   }
   virtual core::Status<InstrumentError> delete_image(const DownloadedImage& image) { return not_supported("image delete"); }
+  // Where download_image() reports how far it got (blocks received of the file's blocks),
+  // on the caller's thread; nullptr = nowhere. When the meter's observer says stop, the
+  // download is aborted after that block (Stopped). Instruments without a download ignore it.
+  virtual void watch_downloads(core::ProgressMeter* meter) {}
 
  protected:
   core::Error<InstrumentError> not_supported(const char* what) const {

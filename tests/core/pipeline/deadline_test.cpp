@@ -7,8 +7,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <thread>
+#include <vector>
 
 #include "core/common/deadline.hpp"
 #include "core/pipeline/epoch_processor.hpp"
@@ -79,6 +83,58 @@ TEST_F(ProcessorDeadline, AFarDeadlineGivesTheSameDisplacements) {
   }
   EXPECT_EQ(a.dh.mean, b.dh.mean);
   EXPECT_EQ(a.match_stats.accepted, b.match_stats.accepted);
+}
+
+// progress() as a watcher sees it from the deadline's clock reads on the calling thread
+// (the appliance's progress lines, rgbdmon process on a tty): NaN between the calls, within
+// 0..1 and never falling during one, the refinement's features seen in between.
+struct ProgressReads {
+  const core::pipeline::EpochProcessor* proc = nullptr;
+  std::thread::id thread = std::this_thread::get_id();
+  std::vector<double> seen;
+  static core::Deadline::Ticks now(const void* self) {
+    auto& r = *static_cast<ProgressReads*>(const_cast<void*>(self));
+    if (std::this_thread::get_id() == r.thread && r.seen.size() < r.seen.capacity()) r.seen.push_back(r.proc->progress());
+    return std::chrono::steady_clock::now().time_since_epoch();
+  }
+  core::Deadline deadline() {
+    seen.clear();
+    seen.reserve(100000);
+    return core::Deadline::at(core::Deadline::Ticks::max(), std::chrono::milliseconds(0), &now, this);
+  }
+};
+
+void expect_rising(const std::vector<double>& seen, const char* call) {
+  ASSERT_GT(seen.size(), 3u) << call;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    ASSERT_FALSE(std::isnan(seen[i])) << call << " read " << i;
+    ASSERT_GE(seen[i], 0.0) << call;
+    ASSERT_LE(seen[i], 1.0) << call;
+    if (i) {
+      ASSERT_GE(seen[i], seen[i - 1]) << call << " read " << i;
+    }
+  }
+}
+
+TEST_F(ProcessorDeadline, ProgressRisesThroughTheStagesAndIsNaNBetweenCalls) {
+  core::pipeline::EpochProcessor proc(cfg_);
+  core::pipeline::EpochResult r;
+  proc.reserve(r);
+  EXPECT_TRUE(std::isnan(proc.progress()));
+  ProgressReads reads;
+  reads.proc = &proc;
+  ASSERT_TRUE(proc.set_reference(ref_.input(), reads.deadline()).ok());
+  expect_rising(reads.seen, "set_reference");
+  EXPECT_TRUE(std::isnan(proc.progress()));
+  auto st = proc.process(cur_.input(), r, reads.deadline());
+  ASSERT_TRUE(st.ok()) << st.message();
+  expect_rising(reads.seen, "process");
+  EXPECT_TRUE(std::isnan(proc.progress()));
+  EXPECT_EQ(reads.seen.front(), 0.0);
+  EXPECT_GE(reads.seen.back(), 0.9);
+  // the refinement's reads (every 64 features per thread) lie between 40 and 90 %
+  const auto inside = std::count_if(reads.seen.begin(), reads.seen.end(), [](double f) { return f > 0.4 && f < 0.9; });
+  EXPECT_GT(inside, 5) << "refinement reads among " << reads.seen.size();
 }
 
 TEST_F(ProcessorDeadline, AnExpiredDeadlineStopsWithTheLimitAndTheStageThenTheNextEpochRuns) {

@@ -18,6 +18,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
+#include <vector>
 #include <thread>
 
 #include "board/sim/sim_board.hpp"
@@ -123,7 +126,7 @@ struct Rig {
   std::thread thread;
   int master = -1, attached = -1;
 
-  Rig() {
+  explicit Rig(std::chrono::milliseconds progress = std::chrono::milliseconds(20)) {
     fs::create_directories(data);
     EXPECT_TRUE(db.open(data / "rgbdmon.db"));
     EXPECT_TRUE(ring.open(data / "raw", 64u << 20, 32));
@@ -141,7 +144,7 @@ struct Rig {
     s.acquire = std::chrono::milliseconds(20000);
     s.power_settle = std::chrono::milliseconds(20);
     s.reports = false;
-    s.progress = std::chrono::milliseconds(20);  // 1 s on the appliance: lines while a short sim step runs
+    s.progress = progress;  // 1 s on the appliance: lines while a short sim step runs
     cycle = std::make_unique<cycle::EpochCycle>(cfg, board->devices(), db, ring, data, s);
     auto cs = cycle->start();
     EXPECT_TRUE(cs) << (cs ? "" : cs.message());
@@ -210,6 +213,11 @@ TEST(ConsoleProgress, EpochRunShowsTheScanAndProcessingAndCancelsFromEitherSessi
   EXPECT_LT(scan, process) << run;
   EXPECT_LT(process, run.find("epoch 2 done: ok")) << "the lines come while the steps run:\n" << run;
   EXPECT_TRUE(has(run, " s elapsed")) << run;
+  // the processing knows how far it got (features refined ...): every process line says it
+  for (size_t at = run.find("\r\nprocess: "); at != std::string::npos; at = run.find("\r\nprocess: ", at + 1)) {
+    const std::string line = run.substr(at + 2, run.find('\r', at + 2) - at - 2);
+    EXPECT_TRUE(std::regex_match(line, std::regex("process: [0-9]+ s elapsed, [0-9]+ % done"))) << line;
+  }
   const std::string watched = read_until(r.attached, "\r\x1b[Kprocess: ");
   EXPECT_TRUE(has(watched, "\r\x1b[Kimage and scan: ") && has(watched, " s elapsed\r\nrgbdmon> ")) << watched;
 
@@ -259,6 +267,53 @@ TEST(ConsoleProgress, EpochRunShowsTheScanAndProcessingAndCancelsFromEitherSessi
   send(r.master, "epoch cancel\r");
   got = reply(r.master, "epoch cancel: ");
   EXPECT_TRUE(has(got, "epoch cancel: unavailable: no epoch is being measured")) << got;
+}
+
+// The fractions (issue 15: image blocks downloaded, scan points read, features refined),
+// as the console gets them, on the sim rig with a 2 ms interval (the appliance's is 1 s):
+// the image download's and the processing's lines say how far they got, each part's
+// fraction rises and stays at most 100 %; the scan read of 40k points is too short here to
+// be sure of a line (core/io's CloudProgress checks its fractions).
+TEST(ConsoleProgress, FractionsOfTheImageScanAndProcessingRiseToAtMostAHundredPercent) {
+  Rig r(std::chrono::milliseconds(2));
+  std::vector<std::string> lines;
+  lines.reserve(20000);
+  r.cycle->set_progress([&lines](const cycle::Progress& p) {
+    char text[96];
+    if (lines.size() < lines.capacity()) lines.emplace_back(cycle::format_progress(p, text, sizeof text));
+  });
+  for (int epoch = 1; epoch <= 2; ++epoch) {  // the reference (set_reference), then a comparison
+    lines.clear();
+    const auto& e = r.cycle->run_epoch_now();
+    ASSERT_EQ(e.record.status, "ok") << e.record.reason;
+    const std::regex form("(image and scan|process): [0-9]+ s elapsed(, (image |scan )?([0-9]+) % done)?");
+    std::map<std::string, int> count;  // per step and part
+    std::string part_before;
+    int last = -1;
+    for (const auto& line : lines) {
+      std::smatch m;
+      ASSERT_TRUE(std::regex_match(line, m, form)) << line;
+      if (!m[4].matched) {
+        EXPECT_NE(m[1], "process") << "a process line without its fraction: " << line;
+        part_before.clear();
+        continue;
+      }
+      const std::string part = m[1].str() + "/" + m[3].str();
+      const int pct = std::stoi(m[4]);
+      EXPECT_LE(pct, 100) << line;
+      if (part == part_before) {
+        EXPECT_GE(pct, last) << "falls: " << line;
+      }
+      part_before = part;
+      last = pct;
+      ++count[part];
+    }
+    const int image = count["image and scan/image "], process = count["process/"];
+    std::printf("epoch %d: %zu lines, %d with the image's fraction, %d the scan's, %d the processing's\n", epoch,
+                lines.size(), image, count["image and scan/scan "], process);
+    EXPECT_GE(image, 1) << "epoch " << epoch;
+    EXPECT_GE(process, 5) << "epoch " << epoch;
+  }
 }
 
 // On its schedule (the owner's loop, no session's command): the attached session sees the

@@ -203,3 +203,40 @@ TEST_F(GeoComFtrTest, TargetTypeAndAtmosphericCorrection) {
   EXPECT_DOUBLE_EQ(a.lambda, 0.658e-6);  // the instrument's own wavelength, sent back
   EXPECT_FALSE(inst_->set_atmosphere(25.5, 100.0).ok());  // GRC_IVPARAM from the instrument
 }
+
+// The download's progress (watch_downloads): blocks received of the file's blocks, after
+// every block, then nothing known; an observer that says stop aborts it after that block.
+TEST_F(GeoComFtrTest, DownloadReportsBlocksAndStopsWhenAskedTo) {
+  struct Seen {
+    core::ProgressMeter meter;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> blocks;  // done, total
+    size_t stop_after = 0;                                        // 0 = never
+  } seen;
+  seen.meter.set_observer(
+      [](void* p) {
+        auto& s = *static_cast<Seen*>(p);
+        s.blocks.emplace_back(s.meter.done(), s.meter.total());
+        return s.stop_after == 0 || s.blocks.size() < s.stop_after;
+      },
+      &seen);
+  inst_->watch_downloads(&seen.meter);
+  auto img = take_and_download(2000);  // 5 blocks
+  ASSERT_TRUE(img.ok()) << img.message();
+  const std::vector<std::pair<std::uint64_t, std::uint64_t>> all = {{1, 5}, {2, 5}, {3, 5}, {4, 5}, {5, 5}};
+  EXPECT_EQ(seen.blocks, all);
+  EXPECT_TRUE(std::isnan(seen.meter.fraction()));
+  ASSERT_TRUE(inst_->delete_image(*img).ok());
+
+  seen.blocks.clear();
+  seen.stop_after = 2;
+  auto stopped = take_and_download(2000, 9);
+  ASSERT_FALSE(stopped.ok());
+  EXPECT_EQ(stopped.code(), InstrumentError::Stopped);
+  EXPECT_NE(stopped.message().find("stopped by the caller: download of IMG"), std::string::npos) << stopped.message();
+  EXPECT_NE(stopped.message().find("aborted at block 2/5"), std::string::npos) << stopped.message();
+  EXPECT_EQ(seen.blocks.size(), 2u);
+  inst_->watch_downloads(nullptr);
+  auto again = inst_->download_image(buffer_);  // the instrument still answers: it is downloaded whole
+  ASSERT_TRUE(again.ok()) << again.message();
+  EXPECT_TRUE(buffer_holds_staged(again->size));
+}
