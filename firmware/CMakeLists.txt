@@ -13,6 +13,14 @@ if(NOT RGBDMON_BUILD_TEXT)
 endif()
 set(RGBDMON_BUILD_TEXT "${RGBDMON_BUILD_TEXT}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}, ${CMAKE_SYSTEM_PROCESSOR}")
 configure_file(version.hpp.in ${CMAKE_BINARY_DIR}/generated/firmware/version.hpp @ONLY)
+# The commit, at every build (not only at configure time), rewritten only when it changes.
+set(RGBDMON_COMMIT_HEADER ${CMAKE_BINARY_DIR}/generated/firmware/build_commit.hpp)
+add_custom_target(rgbdmon_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${RGBDMON_COMMIT_HEADER}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/BuildCommit.cmake
+                  BYPRODUCTS ${RGBDMON_COMMIT_HEADER}
+                  COMMENT "" VERBATIM)
+add_dependencies(firmware_console rgbdmon_commit)
 add_subdirectory(commands)
 add_subdirectory(simulation)
 add_executable(rgbdmon main.cpp)

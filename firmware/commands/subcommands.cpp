@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "firmware/commands/commands.hpp"
+#include "firmware/console/version_text.hpp"
 #include "firmware/version.hpp"
 
 namespace firmware::commands {
@@ -45,7 +46,7 @@ int dispatch(const char* program, const char* title, const std::vector<Subcomman
     return 0;
   }
   if (!std::strcmp(argv[1], "--version")) {
-    std::printf("%s %s\n", program, firmware::kVersion);
+    std::printf("%s %s\n", program, console::version_text().c_str());
     return 0;
   }
   for (const auto& c : table)

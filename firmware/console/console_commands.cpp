@@ -6,7 +6,7 @@
 #include "core/common/strings.hpp"
 #include "firmware/config/config_loader.hpp"
 #include "firmware/console/console_session.hpp"
-#include "firmware/version.hpp"
+#include "firmware/console/version_text.hpp"
 
 namespace firmware::console {
 
@@ -74,7 +74,7 @@ void ConsoleSession::status(const Tokens&, TextOut& o) {
   const ApplianceStatus st = s_.control.status();
   const auto text = [](const std::string& v) { return v.empty() ? std::string("-") : v; };
   o.field("appliance", c.appliance_id);
-  o.field("version", strprintf("rgbdmon %s (%s)", firmware::kVersion, firmware::kBuild));
+  o.field("version", version_text());
   o.field("state", st.state);
   timespec boot{};
   const std::string system_up =
