@@ -3,8 +3,10 @@
 // (`rgbdmon console --tty ...`; on the BeagleBone between two wakes, as the cycle runs as a
 // one-shot per epoch): device and cycle commands say so, when the next wake is (the RTC
 // wake alarm, if the caller can tell) and that during a wake `rgbdmon console --attach`
-// reaches the running cycle. Its `status` knows the kernel clock's sync state and the data
-// directory's free space; the uplink, watchdog and supply are the cycle's (shown as "-").
+// reaches the running cycle. Its `status` knows the kernel clock's sync state, the data
+// directory's free space and, read-only from its database, the outbox's depth and last
+// delivery (a database busy for more than kBusyMs says so); the uplink's state, watchdog
+// and supply are the cycle's (shown as "-").
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -32,6 +34,8 @@ class OfflineControl final : public ApplianceControl {
  private:
   std::string next_wake() const { return next_wake_ ? next_wake_() : std::string(); }
   core::Error<ControlError> offline() const;
+  void outbox(ApplianceStatus& s) const;
+  static constexpr int kBusyMs = 200;  // how long status waits for a writing wake
 
   std::function<std::string()> next_wake_;
   std::filesystem::path data_dir_;

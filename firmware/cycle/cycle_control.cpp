@@ -44,8 +44,9 @@ console::ApplianceStatus CycleControl::status() {
                    ? std::string("ok")
                    : core::strprintf("failing (%d in a row): ", up->consecutive_failures()) + up->last_failure();
     if (auto n = c_.dev.uplink->pending()) s.outbox_depth = *n;
-    s.last_delivery = up->last_delivery_ms() ? core::iso_utc(up->last_delivery_ms() / 1000).text
-                                             : std::string("never (since start-up)");
+    const auto stored = c_.dev.uplink->stored_last_delivery_ms();  // this process's, or an earlier one's
+    const std::int64_t last = stored && *stored ? *stored : up->last_delivery_ms();
+    s.last_delivery = last ? core::iso_utc(last / 1000).text : std::string("never");
   } else {
     s.uplink = "not configured ([uplink] host)";
   }

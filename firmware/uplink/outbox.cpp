@@ -21,7 +21,8 @@ struct StmtReset {
 }  // namespace
 
 Outbox::~Outbox() {
-  for (sqlite3_stmt* s : {insert_, next_, delete_, defer_, undefer_, count_, earliest_}) sqlite3_finalize(s);
+  for (sqlite3_stmt* s : {insert_, next_, delete_, defer_, undefer_, count_, earliest_, delivered_, last_delivery_})
+    sqlite3_finalize(s);
   if (db_ && owned_) sqlite3_close(db_);
 }
 
@@ -61,7 +62,9 @@ UplinkStatus Outbox::prepare() {
                           "CREATE TABLE IF NOT EXISTS outbox(id INTEGER PRIMARY KEY, record_id TEXT UNIQUE NOT NULL, "
                           "topic TEXT NOT NULL, priority INTEGER NOT NULL, payload BLOB NOT NULL, created INTEGER NOT NULL, "
                           "attempts INTEGER NOT NULL DEFAULT 0, next_attempt INTEGER NOT NULL)",
-                          "CREATE INDEX IF NOT EXISTS outbox_order ON outbox(priority DESC, id)"})
+                          "CREATE INDEX IF NOT EXISTS outbox_order ON outbox(priority DESC, id)",
+                          "CREATE TABLE IF NOT EXISTS outbox_delivery(id INTEGER PRIMARY KEY CHECK (id = 1), "
+                          "last_ms INTEGER NOT NULL)"})
     if (auto st = exec(sql); !st) return st;
   const std::pair<sqlite3_stmt**, const char*> stmts[] = {
       {&insert_,
@@ -75,6 +78,8 @@ UplinkStatus Outbox::prepare() {
       {&undefer_, "UPDATE outbox SET next_attempt = ?2 WHERE next_attempt > ?2 AND (attempts = 0 OR next_attempt > ?1)"},
       {&count_, "SELECT count(*) FROM outbox"},
       {&earliest_, "SELECT min(next_attempt) FROM outbox"},
+      {&delivered_, "INSERT OR REPLACE INTO outbox_delivery(id, last_ms) VALUES(1, ?1)"},
+      {&last_delivery_, "SELECT last_ms FROM outbox_delivery WHERE id = 1"},
   };
   for (auto [stmt, sql] : stmts)
     if (sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, stmt, nullptr) != SQLITE_OK)
@@ -119,6 +124,21 @@ UplinkStatus Outbox::remove(int64_t id) {
   return {};
 }
 
+UplinkStatus Outbox::delivered(int64_t now_ms) {
+  StmtReset r{delivered_};
+  sqlite3_bind_int64(delivered_, 1, now_ms);
+  if (sqlite3_step(delivered_) != SQLITE_DONE) return db_error("delivered");
+  return {};
+}
+
+UplinkResult<int64_t> Outbox::last_delivery_ms() {
+  StmtReset r{last_delivery_};
+  const int rc = sqlite3_step(last_delivery_);
+  if (rc == SQLITE_DONE) return int64_t{0};
+  if (rc != SQLITE_ROW) return db_error("last delivery");
+  return sqlite3_column_int64(last_delivery_, 0);
+}
+
 UplinkStatus Outbox::defer_due(int64_t now_ms, int64_t until_ms) {
   StmtReset r{defer_};
   sqlite3_bind_int64(defer_, 1, now_ms);
@@ -146,6 +166,49 @@ UplinkResult<int64_t> Outbox::next_attempt_ms() {
   if (sqlite3_step(earliest_) != SQLITE_ROW) return db_error("next attempt");
   if (sqlite3_column_type(earliest_, 0) == SQLITE_NULL) return int64_t{INT64_MAX};
   return sqlite3_column_int64(earliest_, 0);
+}
+
+UplinkResult<OutboxSnapshot> Outbox::peek(const std::string& path, int busy_ms) {
+  sqlite3* db = nullptr;
+  struct Close {
+    sqlite3*& db;
+    ~Close() { sqlite3_close(db); }
+  } close{db};
+  const auto error = [&](const char* what) -> core::Error<UplinkError> {
+    const int rc = db ? sqlite3_errcode(db) : SQLITE_CANTOPEN;
+    const bool busy = rc == SQLITE_BUSY || rc == SQLITE_LOCKED;
+    return {busy ? UplinkError::Busy : UplinkError::Database,
+            core::strprintf("outbox %s: %s: %s", path.c_str(), what, db ? sqlite3_errmsg(db) : "cannot open")};
+  };
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
+    return error("open");
+  sqlite3_busy_timeout(db, busy_ms);
+  OutboxSnapshot snap;
+  // One read transaction for both (a consistent snapshot); a table not there yet reads as empty.
+  const auto value = [&](const char* table, const char* sql, int64_t& out) -> UplinkStatus {
+    sqlite3_stmt* st = nullptr;
+    sqlite3_stmt* probe = nullptr;
+    if (sqlite3_prepare_v2(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1", -1, &probe,
+                           nullptr) != SQLITE_OK)
+      return error("schema");
+    sqlite3_bind_text(probe, 1, table, -1, SQLITE_STATIC);
+    const int found = sqlite3_step(probe);
+    sqlite3_finalize(probe);
+    if (found == SQLITE_DONE) return {};
+    if (found != SQLITE_ROW) return error("schema");
+    if (sqlite3_prepare_v2(db, sql, -1, &st, nullptr) != SQLITE_OK) return error(sql);
+    const int rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) out = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return error(sql);
+    return {};
+  };
+  if (sqlite3_exec(db, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) return error("begin");
+  auto st = value("outbox", "SELECT count(*) FROM outbox", snap.depth);
+  if (st) st = value("outbox_delivery", "SELECT last_ms FROM outbox_delivery WHERE id = 1", snap.last_delivery_ms);
+  sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr);
+  if (!st) return st.error();
+  return snap;
 }
 
 }  // namespace firmware::uplink

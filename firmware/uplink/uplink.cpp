@@ -141,6 +141,7 @@ UplinkStatus Uplink::service(int64_t now_ms, int max_records) {
     last_failure_.clear();
     ++sent_total_;
     last_activity_ms_ = last_delivery_ms_ = now_ms;
+    if (auto st = outbox_.delivered(now_ms); !st) return st;
   }
   if (!session_.connected()) return {};
   auto more = outbox_.next_due(now_ms, record_, min_priority);  // anything left to send now?

@@ -73,6 +73,9 @@ class Uplink {
   // this process) and why the last failed attempt failed ("" = none since the last delivery).
   int64_t last_delivery_ms() const { return last_delivery_ms_; }
   const std::string& last_failure() const { return last_failure_; }
+  // The last acknowledgement stored in the outbox's database (in an earlier process too;
+  // 0 = never): the console's `status`.
+  UplinkResult<int64_t> stored_last_delivery_ms() { return outbox_.last_delivery_ms(); }
   // Records in the outbox (sent or not yet due): the console's `status`.
   UplinkResult<int64_t> pending() { return outbox_.pending(); }
   int64_t geometry_requests() const { return geometry_requests_; }  // office requests answered

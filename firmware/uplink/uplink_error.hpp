@@ -11,6 +11,7 @@ enum class UplinkError {
   Protocol,  // the broker sent something malformed or unexpected
   Timeout,   // no CONNACK / PUBACK / PINGRESP in time
   Encode,    // a record or packet does not fit its reserved buffer
+  Busy,      // the database is locked by its writer (Outbox::peek)
 };
 
 template <class T>

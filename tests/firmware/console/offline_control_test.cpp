@@ -3,9 +3,19 @@
 // alarm tells, when the next wake is.
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <sqlite3.h>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "firmware/console/config_editor.hpp"
+#include "firmware/console/console_services.hpp"
+#include "firmware/console/console_session.hpp"
 #include "firmware/console/offline_control.hpp"
+#include "firmware/storage/storage.hpp"
+#include "firmware/uplink/outbox.hpp"
+#include "tests/hal/common/temp_dir.hpp"
 
 using firmware::console::ControlError;
 using firmware::console::OfflineControl;
@@ -50,4 +60,78 @@ TEST(ConsoleOffline, StatusSaysWhatItKnows) {
   EXPECT_FALSE(st.cycle_uptime_s);
   EXPECT_EQ(st.watchdog, "");
   EXPECT_FALSE(OfflineControl().status().disk_free_bytes) << "no data directory given";
+}
+
+// Between wakes `status` reads the outbox the last wake left in the data directory's
+// database (read-only: the cycle's next wake finds it as it was), as the running cycle
+// says it: the records waiting and the last delivery; a database that a wake keeps locked
+// is said to be busy.
+TEST(ConsoleOffline, StatusReadsTheOutboxTheLastWakeLeft) {
+  rgbdmon_test::TempDir tmp;
+  const std::filesystem::path data = tmp.file("data");
+  std::filesystem::create_directories(data);
+  {
+    firmware::storage::Storage db;
+    ASSERT_TRUE(db.open(data / firmware::storage::Storage::kFileName));
+    firmware::uplink::Outbox outbox;
+    ASSERT_TRUE(outbox.open(db.handle(), db.file().string()));
+    const std::uint8_t payload[] = {1, 2, 3};
+    for (const char* id : {"a/1/summary", "a/1/points", "a/2/summary"})
+      ASSERT_TRUE(outbox.enqueue(id, "rgbdmon/a/epoch", 0, payload, 1780000000000));
+    ASSERT_TRUE(outbox.delivered(1780300000000));  // 2026-06-01T07:46:40Z
+  }
+  const auto db_file = data / firmware::storage::Storage::kFileName;
+
+  OfflineControl offline({}, data);
+  {  // Through a console session, as the technician reads it.
+  firmware::console::ConfigEditor config;
+  std::ofstream(tmp.file("rgbdmon.conf"))
+      << "[appliance]\nid = bbb-test\nschedule_interval_s = 3600\ndata_dir = " << data.string()
+      << "\n[capacities]\nimage_width = 648\nimage_height = 486\nscan_points = 60000\nfeatures = 5000\n"
+         "[instrument]\nprotocol = sim\npath = auto\n[lvdt]\nprotocol = sim\npath = auto\n"
+         "[gpio]\nchip = sim\ninstrument_power = P\nsensor_power = S\nstatus_led = L\nalarm_out = A\nwake_in = W\n"
+         "[console]\nline_max = 200\n";
+  auto loaded = config.load("", tmp.file("rgbdmon.conf"));
+  ASSERT_TRUE(loaded) << loaded.message();
+  firmware::storage::Storage console_db;
+  ASSERT_TRUE(console_db.open(db_file));  // as rgbdmon console opens it
+  const auto size_before = std::filesystem::file_size(db_file);
+  core::console::PinGuard guard{{}, 3, 300000, [] { return std::int64_t(0); }};
+  firmware::console::ConsoleServices services{config, console_db, nullptr, offline, guard, "no PIN (test)",
+                                              [] { return std::string("2026-06-01T12:00:00Z"); }};
+  firmware::console::ConsoleSession session(services);
+  std::string out;
+  session.start(out);
+  out.clear();
+  session.feed("status\r", out);
+  EXPECT_NE(out.find("  outbox              3 records waiting\r\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("  last delivery       2026-06-01T07:46:40Z\r\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("  uplink              not running in this console\r\n"), std::string::npos) << out;
+  EXPECT_EQ(std::filesystem::file_size(db_file), size_before) << "status wrote to the database";
+  }  // the console's own connection closed: the wake below may take the database alone
+
+  // A wake that holds the database exclusively: status says so, within its busy wait.
+  sqlite3* writer = nullptr;
+  ASSERT_EQ(sqlite3_open(db_file.c_str(), &writer), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(writer, "PRAGMA locking_mode=EXCLUSIVE; BEGIN EXCLUSIVE; DELETE FROM outbox WHERE id = 1;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(writer);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto busy = offline.status();
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  EXPECT_FALSE(busy.outbox_depth);
+  EXPECT_EQ(busy.last_delivery, "unknown: the database is busy (a wake writes it)");
+  EXPECT_LT(waited, std::chrono::seconds(2));
+  sqlite3_exec(writer, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(writer);
+  EXPECT_EQ(offline.status().outbox_depth, 3);
+
+  // A data directory without a database (a fresh card): nothing made there.
+  const std::filesystem::path empty = tmp.file("empty");
+  std::filesystem::create_directories(empty);
+  const auto none = OfflineControl({}, empty).status();
+  EXPECT_FALSE(none.outbox_depth);
+  EXPECT_EQ(none.last_delivery, "no database yet");
+  EXPECT_TRUE(std::filesystem::is_empty(empty));
 }

@@ -11,6 +11,7 @@
 #include "board/sim/sim_board.hpp"
 #include "firmware/config/board_mapping.hpp"
 #include "firmware/console/console_session.hpp"
+#include "firmware/console/version_text.hpp"
 #include "firmware/cycle/epoch_cycle.hpp"
 #include "firmware/uplink/outbox.hpp"
 #include "firmware/uplink/uplink.hpp"
@@ -127,7 +128,7 @@ TEST(ConsoleStatus, SaysEverythingOnTheSimRig) {
   s = rig.status();
   expect_every_field_on_one_line(s);
   EXPECT_EQ(field(s, "appliance"), "status-rig");
-  EXPECT_EQ(field(s, "version"), std::string("rgbdmon ") + kVersion + " (" + kBuild + ")");
+  EXPECT_EQ(field(s, "version"), std::string(kVersion) + " " + console::build_commit() + " (" + kBuild + ")");
   EXPECT_EQ(field(s, "state"), "sleeping");
   EXPECT_EQ(field(s, "uptime").find("system "), 0u) << s;
   EXPECT_NE(field(s, "uptime").find(", cycle 00:00:"), std::string::npos) << s;
@@ -141,7 +142,7 @@ TEST(ConsoleStatus, SaysEverythingOnTheSimRig) {
   // No broker and no service() yet: the reference epoch's summary and geometry wait.
   EXPECT_EQ(field(s, "uplink"), "ok");
   EXPECT_EQ(field(s, "outbox"), "2 records waiting");
-  EXPECT_EQ(field(s, "last delivery"), "never (since start-up)");
+  EXPECT_EQ(field(s, "last delivery"), "never");
   EXPECT_NE(field(s, "disk free").find(" GB ("), std::string::npos) << s;
   EXPECT_NE(field(s, "raw ring").find(" of 64 MB, 1 epochs"), std::string::npos) << s;
   EXPECT_EQ(field(s, "watchdog"), "none");
@@ -154,7 +155,7 @@ TEST(ConsoleStatus, SaysEverythingOnTheSimRig) {
   expect_every_field_on_one_line(s);
   EXPECT_EQ(field(s, "uplink"), "failing (1 in a row): broker.invalid: unreachable (test)") << s;
   EXPECT_EQ(field(s, "outbox"), "2 records waiting");
-  EXPECT_EQ(field(s, "last delivery"), "never (since start-up)");
+  EXPECT_EQ(field(s, "last delivery"), "never");
 }
 
 }  // namespace
