@@ -57,7 +57,6 @@ core::Status<CycleError> EpochCycle::start() {
 }
 
 StepStatus EpochCycle::enter(CycleState s) {
-  if (c_.between_steps) c_.between_steps();
   if (c_.dev.watchdog)
     if (auto st = c_.dev.watchdog->kick(); !st) c_.event(EventLevel::Warn, "watchdog: " + st.message());
   c_.state = s;
@@ -68,6 +67,10 @@ StepStatus EpochCycle::enter(CycleState s) {
   const auto limit = c_.settings.limit(s);  // a step that is not cut short is checked afterwards
   if (st && limit.count() > 0 && c_.dev.step_clock->now() - c_.step_start > limit)
     return fail(ControlError::Timeout, "took longer than " + std::to_string(limit.count()) + " ms");
+  // The console between the steps, still in this one: a cancel it takes now, or one that came
+  // while the step finished anyway (during its last poll), is this step's, as the console said.
+  if (c_.between_steps) c_.between_steps();
+  if (st && s < CycleState::Persist && c_.cancelled()) return fail(ControlError::Failed, StepContext::kCancelled);
   return st;
 }
 

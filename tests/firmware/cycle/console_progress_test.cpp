@@ -252,7 +252,14 @@ TEST(ConsoleProgress, EpochRunShowsTheScanAndProcessingAndCancelsFromEitherSessi
   read_until(r.attached, "it is stored as cancelled", &other);
   const std::string step4 = cancelled_step(other);
   EXPECT_TRUE(step4 == "image and scan" || step4 == "process") << other;
-  EXPECT_TRUE(has(other, "  state               " + step4 + "\r\n")) << other;
+  // status shows the step it was answered in: the cancel's or, when the epoch moved on from
+  // the image to the processing between the two commands, the one before it
+  const bool status_scan = has(other, "  state               image and scan\r\n"),
+             status_process = has(other, "  state               process\r\n");
+  EXPECT_TRUE(status_scan || status_process) << other;
+  if (step4 == "image and scan") {
+    EXPECT_TRUE(status_scan) << other;
+  }
   got = reply(r.master, "epoch 4 done:");
   EXPECT_TRUE(has(got, "epoch 4 done: cancelled (" + step4 + ": cancelled)")) << got;
   EXPECT_EQ(r.db.epoch(4)->status, "cancelled");

@@ -396,6 +396,8 @@ TEST(EpochCycle, CancelledWhileProcessingIsStoredAsCancelledAndTheNextEpochRuns)
   EXPECT_EQ(r.cycle->reference_epoch(), ref.record.id);
 }
 
+// The owner's hook runs after each step, still in it: a cancel taken there is that step's
+// (the console said "cancelling the epoch in step station check"), and no later step runs.
 TEST(EpochCycle, CancelledBetweenStepsRunsNoFurtherStep) {
   board::sim::SimBoardOptions opt;
   opt.loads_mm = {0};
@@ -405,7 +407,7 @@ TEST(EpochCycle, CancelledBetweenStepsRunsNoFurtherStep) {
   });
   const auto e = r.cycle->run_epoch_now();
   EXPECT_EQ(e.record.status, "cancelled");
-  EXPECT_EQ(e.record.reason, "image and scan: cancelled");
+  EXPECT_EQ(e.record.reason, "station check: cancelled");
   EXPECT_EQ(r.board->station().exports(), 0) << "no image taken";
   EXPECT_EQ(r.cycle->reference_epoch(), 0) << "a cancelled epoch does not become the reference";
   EXPECT_FALSE(r.board->gpio().level("INSTR_PWR"));
