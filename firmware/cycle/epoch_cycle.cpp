@@ -57,6 +57,7 @@ core::Status<CycleError> EpochCycle::start() {
 }
 
 StepStatus EpochCycle::enter(CycleState s) {
+  if (s == CycleState::Wake && c_.between_steps) c_.between_steps();  // once before the first step too
   if (c_.dev.watchdog)
     if (auto st = c_.dev.watchdog->kick(); !st) c_.event(EventLevel::Warn, "watchdog: " + st.message());
   c_.state = s;
