@@ -15,7 +15,7 @@
 #include "firmware/console/offline_control.hpp"
 #include "firmware/storage/storage.hpp"
 #include "firmware/uplink/outbox.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 using firmware::console::ControlError;
 using firmware::console::OfflineControl;

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "firmware/console/version_text.hpp"
-#include "tests/hal/common/temp_dir.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
