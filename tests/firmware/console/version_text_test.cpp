@@ -47,11 +47,14 @@ TEST(VersionText, NamesTheVersionTheCommitAndTheBuild) {
   const std::string v = version_text();
   EXPECT_TRUE(std::regex_match(v, std::regex("[0-9]+\\.[0-9]+\\.[0-9]+ " + commit + " \\(.+, .+, .+\\)"))) << v;
   EXPECT_LE(v.size(), 58u) << "status's value column (22 of 80): " << v;
-  // Built from this checkout: git's hash for it (the tree may have changed since the build,
-  // not its commit, as long as nothing was committed after the build).
+  // Built from this checkout: a commit of its history (HEAD itself, or an earlier one when
+  // something was committed after the build and the tests run without a rebuild).
   auto [head, rc] = shell("git -C '" RGBDMON_SOURCE_DIR "' rev-parse --short=7 HEAD");
   if (rc != 0 || head.empty()) GTEST_SKIP() << "no git checkout at " RGBDMON_SOURCE_DIR;
-  EXPECT_EQ(commit.substr(0, commit.find('-')), head) << "rebuild after a commit";
+  const std::string hash = commit.substr(0, commit.find('-'));
+  ASSERT_NE(hash, "unknown") << "a git checkout gives a hash";
+  EXPECT_EQ(shell("git -C '" RGBDMON_SOURCE_DIR "' merge-base --is-ancestor " + hash + " HEAD").second, 0)
+      << hash << " is not in the history of HEAD " << head;
 }
 
 TEST(VersionText, TheScriptSaysUnknownWithoutGitAndRewritesOnlyOnChange) {
