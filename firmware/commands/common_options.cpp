@@ -26,7 +26,7 @@ void append_matcher_options(std::vector<core::OptionSpec>& specs) {
   specs.push_back({"threads", true, "worker threads (default: the machine's cores)", "N"});
   specs.push_back({"global-stage", true, "auto (default: when the prediction fails), off or always", "MODE"});
   specs.push_back({"max-features", true, "features per image (default 20000)", "N"});
-  specs.push_back({"grow-subsets", false, "grow a subset up to 61 px where the texture is weak (about +30 % time)", ""});
+  specs.push_back({"grow-subsets", false, "grow a subset up to 61 px where the texture is weak (about +50 % CPU)", ""});
 }
 
 std::string read_matcher_options(const core::CliArgs& args, core::pipeline::ProcessorConfig& cfg) {
