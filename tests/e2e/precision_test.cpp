@@ -24,6 +24,7 @@
 #include "core/pipeline/epoch_processor.hpp"
 #include "hal/sim/simulator.hpp"
 #include "hal/sim/truth_evaluation.hpp"
+#include "tests/e2e/harder_sim.hpp"
 #include "tests/core/pipeline/loaded_epoch.hpp"
 
 namespace fs = std::filesystem;
@@ -202,18 +203,7 @@ fs::path scratch(const char* name) {
   return d;
 }
 
-// The harder simulator of issue 12, all at once: natural wood, a moving cast shadow,
-// pointing errors (stated in epoch.json), a calibration residual, a pole in epoch 2.
-hal::sim::SimConfig harder(hal::sim::SimConfig sc) {
-  sc.beam_texture = hal::sim::BeamTexture::Wood;
-  sc.shadow = true;
-  sc.pointing_deg = 0.02;
-  sc.calib_dcx_px = 0.6;
-  sc.calib_dcy_px = -0.4;
-  sc.calib_radial_px = 1.5;
-  sc.occluder_epoch = 2;
-  return sc;
-}
+using rgbdmon_test::harder;  // tests/e2e/harder_sim.hpp
 
 }  // namespace
 

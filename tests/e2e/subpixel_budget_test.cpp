@@ -20,28 +20,26 @@
 #include <string>
 #include <vector>
 
+#include "core/analysis/summary_stats.hpp"
 #include "core/matching/image_matcher.hpp"
 #include "hal/sim/simulator.hpp"
 #include "tests/core/pipeline/loaded_epoch.hpp"
+#include "tests/e2e/harder_sim.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-double median(std::vector<double> v) {
+double median(const std::vector<double>& v) {
   if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
-  return v[v.size() / 2];
+  std::vector<double> scratch(v.size());
+  return core::analysis::summarize(v, scratch).median;
 }
 
+// The harder wood pair without the pole (tests/e2e/harder_sim.hpp): reference + 7.96 mm.
 hal::sim::SimConfig harder() {
-  hal::sim::SimConfig sc;
-  sc.beam_texture = hal::sim::BeamTexture::Wood;
-  sc.shadow = true;
-  sc.pointing_deg = 0.02;
-  sc.calib_dcx_px = 0.6;
-  sc.calib_dcy_px = -0.4;
-  sc.calib_radial_px = 1.5;
+  hal::sim::SimConfig sc = rgbdmon_test::harder();
+  sc.occluder_epoch = -1;
   sc.loads_mm = {0, 7.960};
   sc.scan_points = 20000;  // the images only
   return sc;
@@ -120,11 +118,9 @@ void score(const char* variant, const char* method, const hal::sim::SceneTruth& 
   }
   std::printf("[ budget ] %-10s %-14s subset area of all %zu matches: %.2f x the base\n", variant, method, out.size(),
               double(work[1]) / double(work[0]));
-  double mu = 0, mv = 0, su = 0, sv = 0;
-  for (size_t i = 0; i < eu.size(); ++i) mu += eu[i], mv += ev[i];
-  mu /= double(eu.size()), mv /= double(ev.size());
-  for (size_t i = 0; i < eu.size(); ++i) su += (eu[i] - mu) * (eu[i] - mu), sv += (ev[i] - mv) * (ev[i] - mv);
-  su = std::sqrt(su / double(eu.size())), sv = std::sqrt(sv / double(ev.size()));
+  std::vector<double> scratch(eu.size());
+  const core::analysis::SummaryStats u = core::analysis::summarize(eu, scratch), v = core::analysis::summarize(ev, scratch);
+  const double mu = u.mean, su = u.sd, mv = v.mean, sv = v.sd;
   std::printf("[ budget ] %-10s %-14s interior %5zu of %5zu: median |err| %.4f px, median sigma %.4f px; "
               "u mean %+.4f sd %.4f, v mean %+.4f sd %.4f; truth round trip max %.5f px; radii r/1.5r/2r/3r %d/%d/%d/%d\n",
               variant, method, err.size(), out.size(), median(err), median(sig), mu, su, mv, sv,
